@@ -1,0 +1,1 @@
+"""Shared types of the controllers: errors, footstep plans, terrain."""
