@@ -1,1 +1,6 @@
-"""mpc"""
+"""IS-MPC core (paper sections 3, 5 and 9): pure numpy, QPs through proxsuite / qpsolvers."""
+from .controller import ComState, IsMpc, MpcOutput
+from .model_plant import VhipPlant
+from .params import MpcParams
+
+__all__ = ["ComState", "IsMpc", "MpcOutput", "MpcParams", "VhipPlant"]

@@ -1,0 +1,191 @@
+"""IS-MPC tick: QP-z, then QP-xy with lambda from QP-z, then the first inputs (paper section 5)."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..common.plan import Plan
+from .dynamics import interval_matrices
+from .horizontal import build_qp_xy, relax_stability, split_xy
+from .params import MpcParams
+from .qp import Solution, make_backend
+from .timeline import FLIGHT, PHASE_NAMES, sample_plan
+from .vertical import VerticalModel, build_qp_z, vertical_prediction
+
+
+@dataclass(frozen=True)
+class ComState:
+    """CoM state at t_k, world frame."""
+
+    position_m: np.ndarray   # (3,)
+    velocity_mps: np.ndarray  # (3,)
+
+
+@dataclass(frozen=True)
+class MpcOutput:
+    """Everything one tick produces. CoM values are the prediction at t_{k+1} = t_k + delta."""
+
+    t_s: float
+    com_position_m: np.ndarray        # (3,) at t_k + delta
+    com_velocity_mps: np.ndarray      # (3,) at t_k + delta
+    com_acceleration_mps2: np.ndarray  # (3,) over [t_k, t_k + delta)
+    zmp_m: np.ndarray                 # (3,) first ZMP sample; NaN in flight
+    f_z_N: float
+    lambda_1ps2: float
+    com_height_ref_m: float           # z_z + h at t_k + delta
+    footsteps_m: np.ndarray           # (K, 4) adapted x, y, z, yaw of the plan footsteps from the support on
+    footstep_indices: np.ndarray      # (K,) their indices in the plan
+    next_footstep_index: int          # first footstep that has not touched the ground
+    phase: str                        # "single" | "double" | "flight"
+    support_side: str                 # "left" | "right" | "both" | "none"
+    phase_time_left_s: float
+    qp_z_status: str
+    qp_xy_status: str
+    fallback: str                     # "" | "relaxed_stability" | "shifted_previous"
+    qp_z_ms: float
+    qp_xy_ms: float
+    tick_ms: float
+    zmp_prediction_m: np.ndarray      # (C, 2) ZMP samples over the control horizon (NaN in flight)
+    z_prediction_m: np.ndarray        # (C+1,) CoM height prediction
+
+
+@dataclass
+class MpcState:
+    """Memory between ticks (for warm starts, increments and the fallback)."""
+
+    f_prev_N: float | None = None
+    zmp_prev_xy: np.ndarray | None = None
+    last_xy_solution: np.ndarray | None = None
+    fallbacks: int = 0
+    ticks: int = 0
+    tick_ms: list[float] = field(default_factory=list)
+
+
+class IsMpc:
+    """The two-stage IS-MPC. step() is one tick at t_k; the plan covers at least the preview horizon."""
+
+    def __init__(self, params: MpcParams) -> None:
+        self.params = params
+        self.vmodel = VerticalModel(params)
+        self._z_backend = make_backend(params.solver)
+        self._xy_backends = {key: make_backend(params.solver) for key in ("x", "y", "xy")}
+        self.state = MpcState()
+
+    def reset(self) -> None:
+        self.state = MpcState()
+
+    def step(self, t_s: float, com: ComState, plan: Plan,
+             swing_foot_xy: np.ndarray | None = None) -> MpcOutput:
+        t0 = time.perf_counter()
+        p, st = self.params, self.state
+        C, g, m = p.C, p.gravity_mps2, p.mass_kg
+        pos = np.asarray(com.position_m, dtype=float)
+        vel = np.asarray(com.velocity_mps, dtype=float)
+        tl = sample_plan(plan, t_s, p.delta_s, p.P)
+
+        # stage 1: QP-z
+        f_prev = st.f_prev_N if st.f_prev_N is not None else m * g
+        zp = build_qp_z(self.vmodel, tl, pos[2], vel[2], f_prev)
+        zsol = self._z_backend.solve(zp)
+        if zsol.found:
+            w = zsol.x
+        else:  # box-constrained and convex: only a numerical failure lands here; clip the
+            w = np.clip(np.full(C, f_prev / (m * g)), zp.l, zp.u)  # previous force to the bounds
+        vpred = vertical_prediction(self.vmodel, tl, pos[2], vel[2], w)
+
+        # stage 2: QP-xy with lambda from QP-z
+        h_end = vpred.z_m[C] - tl.z_mc_m[C]
+        hp = build_qp_xy(p, tl, vpred.lambda_1ps2, h_end, [pos[0], vel[0]],
+                         [pos[1], vel[1]], t_s, st.zmp_prev_xy, swing_foot_xy)
+        x_sol, xy_status, xy_ms, fallback = self._solve_xy(hp)
+
+        # first inputs and the exact one-interval prediction
+        zx, zy = x_sol[0], x_sol[C]
+        support0 = tl.phase[0] != FLIGHT
+        lam0 = vpred.lambda_1ps2[0]
+        phi, B, D = interval_matrices(np.array([lam0]), p.delta_s)
+        g_tan = np.array([-g * np.sin(tl.slope_rad[0]), 0.0])
+        nxt_xy = np.empty(2)
+        nxt_v = np.empty(2)
+        for k, (x, v, zmp) in enumerate(((pos[0], vel[0], zx), (pos[1], vel[1], zy))):
+            s = phi[0] @ np.array([x, v]) + B[0] * zmp + D[0] * g_tan[k]
+            nxt_xy[k], nxt_v[k] = s
+        acc_xy = lam0 * (pos[:2] - np.array([zx, zy])) + g_tan
+        a_z = g * w[0] - self.vmodel.gravity_normal(tl)[0]
+
+        F = p.max_footsteps
+        fv = hp.fvars
+        steps = tl.footsteps
+        fxy = fv.xy_m.copy()
+        used = fv.var_slot >= 0
+        fxy[used, 0] = x_sol[2 * C + fv.var_slot[used]]
+        fxy[used, 1] = x_sol[2 * C + F + fv.var_slot[used]]
+        feet = np.column_stack([fxy, [steps[j].z_m for j in fv.indices],
+                                [steps[j].yaw_rad for j in fv.indices]])
+        zmp_pred = np.column_stack([x_sol[:C], x_sol[C:2 * C]])
+        zmp_pred[tl.phase[:C] == FLIGHT] = np.nan
+
+        st.f_prev_N = float(w[0] * m * g)
+        st.zmp_prev_xy = np.array([zx, zy]) if support0 else None
+        st.last_xy_solution = x_sol
+        st.ticks += 1
+        phase = PHASE_NAMES[int(tl.phase[0])]
+        j0 = int(tl.step[0])
+        side = steps[j0].side if phase == "single" else ("none" if phase == "flight" else "both")
+        tick_ms = (time.perf_counter() - t0) * 1e3
+        st.tick_ms.append(tick_ms)
+        return MpcOutput(
+            t_s=t_s,
+            com_position_m=np.array([nxt_xy[0], nxt_xy[1], vpred.z_m[1]]),
+            com_velocity_mps=np.array([nxt_v[0], nxt_v[1], vpred.zdot_mps[1]]),
+            com_acceleration_mps2=np.array([acc_xy[0], acc_xy[1], a_z]),
+            zmp_m=np.array([zx, zy, tl.z_mc_m[0]]) if support0 else np.full(3, np.nan),
+            f_z_N=float(w[0] * m * g), lambda_1ps2=float(lam0),
+            com_height_ref_m=float(tl.z_mc_m[1] + tl.h_m[1]),
+            footsteps_m=feet, footstep_indices=fv.indices.copy(), next_footstep_index=fv.next_index,
+            phase=phase, support_side=side, phase_time_left_s=tl.time_left_s,
+            qp_z_status=zsol.status, qp_xy_status=xy_status, fallback=fallback,
+            qp_z_ms=zsol.solve_ms, qp_xy_ms=xy_ms, tick_ms=tick_ms,
+            zmp_prediction_m=zmp_pred, z_prediction_m=vpred.z_m,
+        )
+
+    def _solve_xy(self, hp) -> tuple[np.ndarray, str, float, str]:
+        """Solve QP-xy (split when uncoupled); fall back to a relaxed stability constraint, then
+        to the previous solution shifted by one sample."""
+        p = self.params
+        for fallback, relax in (("", False), ("relaxed_stability", True)):
+            x, status, ms = self._solve_once(hp, relax)
+            if x is not None:
+                if fallback:
+                    self.state.fallbacks += 1
+                return x, status, ms, fallback
+        self.state.fallbacks += 1
+        prev = self.state.last_xy_solution
+        C = p.C
+        if prev is None:   # nothing to shift: hold the plan's moving constraint (the QP's own pins)
+            prev = np.linalg.lstsq(hp.problem.H, -hp.problem.g, rcond=None)[0]
+        x = prev.copy()
+        for off in (0, C):
+            x[off:off + C - 1] = prev[off + 1:off + C]
+        return x, status, ms, "shifted_previous"
+
+    def _solve_once(self, hp, relax: bool) -> tuple[np.ndarray | None, str, float]:
+        p = self.params
+        if hp.coupled:
+            prob = relax_stability(hp.problem) if relax else hp.problem
+            sol: Solution = self._xy_backends["xy"].solve(prob)
+            return sol.x, sol.status, sol.solve_ms
+        px, py = split_xy(p, hp)
+        if relax:
+            px, py = relax_stability(px), relax_stability(py)
+        sx = self._xy_backends["x"].solve(px)
+        sy = self._xy_backends["y"].solve(py)
+        if not (sx.found and sy.found):
+            return None, f"x:{sx.status} y:{sy.status}", sx.solve_ms + sy.solve_ms
+        C, F = p.C, p.max_footsteps
+        x = np.empty(2 * C + 2 * F)
+        x[:C], x[2 * C:2 * C + F] = sx.x[:C], sx.x[C:]
+        x[C:2 * C], x[2 * C + F:] = sy.x[:C], sy.x[C:]
+        return x, sx.status, sx.solve_ms + sy.solve_ms

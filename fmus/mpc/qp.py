@@ -1,0 +1,122 @@
+"""QP problems and solvers: a built problem is data; solving it is a separate step (pink style).
+
+The default solver keeps one warm-started ProxQP dense workspace per problem
+shape for the whole run and only updates it (a new workspace per tick costs
+several times more). Any other solver installed for qpsolvers can be selected
+by name; it solves the same Problem.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..common.errors import SolverError
+
+INF = 1e20  # bound of an inactive inequality row
+
+
+@dataclass(frozen=True)
+class Problem:
+    """min 1/2 x'Hx + g'x  s.t.  A x = b,  l <= C x <= u."""
+
+    H: np.ndarray
+    g: np.ndarray
+    A: np.ndarray
+    b: np.ndarray
+    C: np.ndarray
+    l: np.ndarray
+    u: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.H.shape[0]
+
+
+@dataclass(frozen=True)
+class Solution:
+    x: np.ndarray | None
+    found: bool
+    status: str
+    solve_ms: float
+
+
+class ProxQpWorkspace:
+    """Warm-started ProxQP dense solvers, one per problem shape."""
+
+    def __init__(self, eps_abs: float = 1e-9, max_iter: int = 200) -> None:
+        try:
+            from proxsuite import proxqp
+        except ImportError as exc:  # pragma: no cover - proxsuite is a dependency
+            raise SolverError("proxsuite is not installed: pip install proxsuite") from exc
+        self._proxqp = proxqp
+        self._eps_abs = eps_abs
+        self._max_iter = max_iter
+        self._qps: dict[tuple[int, int, int], object] = {}
+
+    def solve(self, p: Problem) -> Solution:
+        proxqp = self._proxqp
+        key = (p.n, p.A.shape[0], p.C.shape[0])
+        t0 = time.perf_counter()
+        qp = self._qps.get(key)
+        A = p.A if p.A.shape[0] else None
+        b = p.b if p.A.shape[0] else None
+        if qp is None:
+            qp = proxqp.dense.QP(*key)
+            qp.settings.eps_abs = self._eps_abs
+            qp.settings.eps_rel = 0.0
+            qp.settings.max_iter = self._max_iter
+            qp.settings.verbose = False
+            qp.init(p.H, p.g, A, b, p.C, p.l, p.u)
+            qp.solve()
+            # warm starts only once a previous result exists (proxsuite crashes otherwise)
+            qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            self._qps[key] = qp
+        else:
+            qp.update(p.H, p.g, A, b, p.C, p.l, p.u)
+            qp.solve()
+        ms = (time.perf_counter() - t0) * 1e3
+        status = str(qp.results.info.status).split(".")[-1]
+        found = status == "PROXQP_SOLVED"
+        x = np.array(qp.results.x) if found else None
+        if found and not np.all(np.isfinite(x)):
+            found, x = False, None
+        return Solution(x=x, found=found, status=status, solve_ms=ms)
+
+
+class QpsolversBackend:
+    """Any solver of qpsolvers, by name (a new problem each call)."""
+
+    def __init__(self, solver: str) -> None:
+        import qpsolvers
+
+        if solver not in qpsolvers.available_solvers:
+            raise SolverError(
+                f"QP solver {solver!r} is not installed; available: {sorted(qpsolvers.available_solvers)}"
+                f" (install one with pip install qpsolvers[{solver}])"
+            )
+        self.solver = solver
+
+    def solve(self, p: Problem) -> Solution:
+        import qpsolvers
+
+        finite_l = p.l > -INF / 2
+        finite_u = p.u < INF / 2
+        G = np.vstack([p.C[finite_u], -p.C[finite_l]])
+        h = np.concatenate([p.u[finite_u], -p.l[finite_l]])
+        t0 = time.perf_counter()
+        try:
+            x = qpsolvers.solve_qp(p.H, p.g, G if len(h) else None, h if len(h) else None,
+                                   p.A if p.A.shape[0] else None, p.b if p.A.shape[0] else None,
+                                   solver=self.solver)
+        except Exception as exc:  # a foreign solver error is a failed solve, never a crash
+            return Solution(None, False, f"error: {exc}", (time.perf_counter() - t0) * 1e3)
+        ms = (time.perf_counter() - t0) * 1e3
+        ok = x is not None and bool(np.all(np.isfinite(x)))
+        return Solution(x if ok else None, ok, "solved" if ok else "failed", ms)
+
+
+def make_backend(solver: str):
+    """The backend for a solver name: "proxqp" is the warm-started workspace."""
+    return ProxQpWorkspace() if solver == "proxqp" else QpsolversBackend(solver)

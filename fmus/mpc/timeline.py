@@ -1,0 +1,93 @@
+"""Sampling a footstep plan on the MPC grid: phases and the moving constraint (paper section 5.1).
+
+For each sample t_{k+i} = t_k + i delta, i = 0..P, the moving constraint
+centre p_mc = sum_j alpha^j p_f^j (eq. (8)) is a convex combination of at most
+two consecutive footsteps: footstep j alone in single support, sliding
+linearly from j to j + 1 in double support. In flight the ZMP does not exist;
+the same linear slide is used there only for the anticipative tail and for the
+reference height z_z, where some value is needed (documented choice).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..common.plan import Footstep, Plan
+
+SINGLE, DOUBLE, FLIGHT = 0, 1, 2
+PHASE_NAMES = ("single", "double", "flight")
+_EPS_S = 1e-9
+
+
+@dataclass(frozen=True)
+class Timeline:
+    """The plan sampled at t_k + i delta, i = 0..P (arrays of length P + 1)."""
+
+    t_s: np.ndarray            # sample times
+    step: np.ndarray           # index j of the step each sample belongs to
+    phase: np.ndarray          # SINGLE / DOUBLE / FLIGHT
+    slide: np.ndarray          # alpha of footstep j + 1 (0 in single support)
+    z_mc_m: np.ndarray         # height of the moving constraint centre (z_z)
+    h_m: np.ndarray            # reference CoM height over the ZMP
+    yaw_rad: np.ndarray        # orientation of the moving constraint region
+    slope_rad: np.ndarray      # pitch of the supporting ground (0 in flight and double support)
+    time_left_s: float         # time left in the current phase at t_k
+    footsteps: tuple[Footstep, ...]   # plan footsteps, padded so that every step j + 1 exists
+
+    @property
+    def support(self) -> np.ndarray:
+        return self.phase != FLIGHT
+
+
+def touchdown_s(footsteps: tuple[Footstep, ...], j: int) -> float:
+    """Time at which footstep j touches the ground (j >= 1)."""
+    prev = footsteps[j - 1]
+    if prev.mode == "walk":
+        return prev.start_s + prev.single_support_s
+    return footsteps[j].start_s
+
+
+def _padded(plan: Plan, t_end_s: float) -> tuple[Footstep, ...]:
+    """Footsteps extended, if needed, by standing still on the last one until after t_end_s."""
+    steps = list(plan.footsteps)
+    last = steps[-1]
+    if last.end_s <= t_end_s + _EPS_S:
+        long_s = t_end_s - last.start_s + 1.0
+        steps[-1] = replace(last, single_support_s=long_s, transition_s=0.0, mode="walk")
+    # a final duplicate so that footstep j + 1 always exists
+    steps.append(replace(steps[-1], start_s=steps[-1].end_s))
+    return tuple(steps)
+
+
+def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
+    """Sample the plan at t_k + i delta for i = 0..n_samples."""
+    t = t_k_s + delta_s * np.arange(n_samples + 1)
+    steps = _padded(plan, float(t[-1]))
+    start = np.array([f.start_s for f in steps])
+    ss = np.array([f.single_support_s for f in steps])
+    tr = np.array([f.transition_s for f in steps])
+    run = np.array([f.mode == "run" for f in steps])
+    z = np.array([f.z_m for f in steps])
+    h = np.array([f.com_height_m for f in steps])
+    yaw = np.unwrap(np.array([f.yaw_rad for f in steps]))
+    slope = np.array([f.slope_rad for f in steps])
+
+    j = np.clip(np.searchsorted(start, t + _EPS_S, side="right") - 1, 0, len(steps) - 2)
+    tau = t - start[j]
+    in_single = tau < ss[j] - _EPS_S
+    slide = np.where(in_single, 0.0, np.clip((tau - ss[j]) / np.maximum(tr[j], _EPS_S), 0.0, 1.0))
+    phase = np.where(in_single, SINGLE, np.where(run[j], FLIGHT, DOUBLE))
+    z_mc = (1 - slide) * z[j] + slide * z[j + 1]
+    h_ref = (1 - slide) * h[j] + slide * h[j + 1]
+    yaw_mc = (1 - slide) * yaw[j] + slide * yaw[j + 1]
+    slope_s = np.where(phase == SINGLE, slope[j], 0.0)
+
+    j0 = j[0]
+    if in_single[0]:
+        left = start[j0] + ss[j0] - t_k_s
+    else:
+        left = start[j0] + ss[j0] + tr[j0] - t_k_s
+    return Timeline(t_s=t, step=j, phase=phase, slide=slide, z_mc_m=z_mc, h_m=h_ref,
+                    yaw_rad=yaw_mc, slope_rad=slope_s, time_left_s=float(max(left, 0.0)),
+                    footsteps=steps)

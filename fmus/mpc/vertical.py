@@ -1,0 +1,85 @@
+"""QP-z: the vertical ground reaction force over the control horizon (paper section 5.2).
+
+Decision vector w = f_z / (m g) for the C intervals of the control horizon
+(f_z^k ... f_z^{k+C-1}, see NOTES on the paper's truncated vector); the
+dimensionless scaling keeps the Hessian well conditioned. The cost is the
+paper's, with f_z in newtons:
+    ||Z_c - Z_c*||^2 + alpha_z ||Zdot_c||^2 + beta_z ||Delta F_z||^2
+over the predicted states z^{k+1} ... z^{k+C}. Constraints: f_z >= f_min in
+support (9), raised on tilted patches (section 9), f_z = 0 in flight (10).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .params import MpcParams
+from .qp import INF, Problem
+from .timeline import FLIGHT, Timeline
+
+
+@dataclass(frozen=True)
+class VerticalPrediction:
+    """Result of QP-z over the control horizon."""
+
+    f_z_N: np.ndarray          # (C,) inputs
+    z_m: np.ndarray            # (C+1,) predicted CoM height z^k ... z^{k+C}
+    zdot_mps: np.ndarray       # (C+1,)
+    lambda_1ps2: np.ndarray    # (C,) sample-and-hold lambda of eq. (12), 0 in flight
+
+
+class VerticalModel:
+    """Constant matrices of the vertical prediction (depend only on C and delta)."""
+
+    def __init__(self, params: MpcParams) -> None:
+        C, d = params.C, params.delta_s
+        n = np.arange(1, C + 1)[:, None]
+        i = np.arange(C)[None, :]
+        self.Sv = np.where(i < n, d, 0.0)                    # zdot^{k+n} = zdot^k + Sv a
+        self.Sz = np.where(i < n, d * d * (n - i - 0.5), 0.0)  # z^{k+n} = z^k + n d zdot^k + Sz a
+        self.n_delta = d * np.arange(1, C + 1)
+        self.Dm = np.eye(C) - np.eye(C, k=-1)                # differences, first against previous
+        self.params = params
+
+    def gravity_normal(self, tl: Timeline) -> np.ndarray:
+        """g'_z per interval: the gravity component normal to the support patch (eq. (25))."""
+        C = self.params.C
+        return self.params.gravity_mps2 * np.cos(tl.slope_rad[:C])
+
+
+def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
+               f_prev_N: float) -> Problem:
+    p = model.params
+    C, g, mg = p.C, p.gravity_mps2, p.mass_kg * p.gravity_mps2
+    gz = model.gravity_normal(tl)
+    z_ref = tl.z_mc_m[1:C + 1] + tl.h_m[1:C + 1]                 # eq. (11)
+    z_free = z0_m + model.n_delta * zdot0_mps - model.Sz @ gz
+    v_free = zdot0_mps - model.Sv @ gz
+    Az, Av = model.Sz * g, model.Sv * g                          # sensitivities to w
+    beta = p.beta_z * mg * mg
+    H = 2.0 * (Az.T @ Az + p.alpha_z * Av.T @ Av + beta * model.Dm.T @ model.Dm)
+    grad = 2.0 * (Az.T @ (z_free - z_ref) + p.alpha_z * Av.T @ v_free)
+    grad[0] -= 2.0 * beta * (f_prev_N / mg)
+    # bounds: (9) with the slope-raised minimum in support, (10) in flight
+    flight = tl.phase[:C] == FLIGHT
+    f_min = p.f_min_N + p.mass_kg * g * np.abs(np.sin(tl.slope_rad[:C])) / p.friction_coefficient
+    lo = np.where(flight, 0.0, f_min / mg)
+    hi = np.where(flight, 0.0, INF)
+    return Problem(H=H, g=grad, A=np.zeros((0, C)), b=np.zeros(0), C=np.eye(C), l=lo, u=hi)
+
+
+def vertical_prediction(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
+                        w: np.ndarray) -> VerticalPrediction:
+    """Predicted heights, velocities and lambda from the QP-z solution w."""
+    p = model.params
+    C, g = p.C, p.gravity_mps2
+    a = g * w - model.gravity_normal(tl)
+    z = np.empty(C + 1)
+    v = np.empty(C + 1)
+    z[0], v[0] = z0_m, zdot0_mps
+    z[1:] = z0_m + model.n_delta * zdot0_mps + model.Sz @ a
+    v[1:] = zdot0_mps + model.Sv @ a
+    height = np.maximum(z[:C] - tl.z_mc_m[:C], 1e-3)
+    lam = np.where(tl.phase[:C] == FLIGHT, 0.0, g * w / height)    # eq. (6), (12)
+    return VerticalPrediction(f_z_N=w * p.mass_kg * g, z_m=z, zdot_mps=v, lambda_1ps2=lam)
