@@ -1,0 +1,50 @@
+# HRP-4-class humanoid: the project's own model (robots/hrp4_model.py, FACTS.md figures).
+# Lengths in m, angles of initial_posture_deg in degrees (converted to rad by load_robot).
+name: hrp4
+urdf: hrp4.urdf
+base_link: base_link
+torso_link: torso
+left_sole_frame: l_sole
+right_sole_frame: r_sole
+foot_length_m: 0.22
+foot_width_m: 0.12
+# Bent-knee stance of the paper's lab (hip -25, knee 50, ankle -25 deg): feet flat, torso upright.
+initial_posture_deg:
+  R_HIP_P: -25.0
+  R_KNEE_P: 50.0
+  R_ANKLE_P: -25.0
+  L_HIP_P: -25.0
+  L_KNEE_P: 50.0
+  L_ANKLE_P: -25.0
+  R_SHOULDER_R: -8.0
+  L_SHOULDER_R: 8.0
+  R_ELBOW_P: -20.0
+  L_ELBOW_P: -20.0
+com_height_m: 0.760          # CoM above the soles in the stance (computed by urdf_gen)
+fall_base_height_m: 0.40     # waist frame below this height above the ground: fallen
+head_height_m: 1.445         # top of the head above the soles in the stance
+# IS-MPC parameters, paper section 7 (mass_kg is filled in from the URDF by load_robot).
+mpc:
+  delta_s: 0.01
+  control_horizon_s: 0.7
+  preview_horizon_s: 1.8
+  f_min_N: 114.0
+  zmp_box_x_m: 0.08
+  zmp_box_y_m: 0.08
+  kin_box_x_m: 1.0
+  kin_box_y_m: 0.12
+  lateral_displacement_m: 0.25
+  alpha_z: 1.0e-5
+  beta_z: 1.0e-5
+  alpha_xy: 1.0
+  beta_xy: 1.0e+4
+  swing_speed_max_mps: 4.0
+  kin_max_step_height_m: 0.25
+# Velocity-driven footstep planner, paper sections 6 and 7.3.
+planner:
+  alpha: 0.4
+  T_bar_s: 0.9
+  L_bar_m: 0.3
+  L_max_m: 0.35
+  double_support_fraction: 0.25
+  foot_distance_m: 0.25      # = lateral displacement l
