@@ -1,0 +1,200 @@
+"""The MCAP log's topics and their JSON schemas (one place for every channel).
+
+Every message is a JSON object that carries its simulated time `t_s` (s) and
+is also stamped with it (log_time = publish_time = t_s in ns), so Foxglove can
+plot any numeric field against either. Schemas allow extra fields
+(additionalProperties true): a producer may add signals without changing them.
+
+Topics:
+- /run/info           once at start: robot, scenario name, footprint size
+- /mpc/output         each tick: the IS-MPC output (CoM reference, ZMP, f_z, phase, ...)
+- /planner/plan       each tick: the footstep plan window and the velocity command
+- /plant/state        each tick: the plant's measurements
+- /kinematics/command each tick: the joint targets and the IK task errors
+- /events             when something happens: push, QP fallback, phase change, fall, ...
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from ismpc.fmus.common.plan import Footstep
+
+NUMBER = {"type": "number"}
+NULLABLE_NUMBER = {"type": ["number", "null"]}
+
+
+def _num(description: str, nullable: bool = False) -> dict:
+    return {"type": ["number", "null"] if nullable else "number", "description": description}
+
+
+def _vec(n: int, description: str, nullable: bool = False) -> dict:
+    return {
+        "type": ["array", "null"] if nullable else "array",
+        "items": NULLABLE_NUMBER,
+        "minItems": n,
+        "maxItems": n,
+        "description": description,
+    }
+
+
+def _str(description: str, enum: list | None = None) -> dict:
+    schema: dict[str, Any] = {"type": "string", "description": description}
+    if enum is not None:
+        schema["enum"] = enum
+    return schema
+
+
+def _joint_map(description: str) -> dict:
+    return {"type": "object", "additionalProperties": NUMBER, "description": description}
+
+
+def _object(title: str, description: str, properties: dict, required: list[str]) -> dict:
+    return {
+        "$schema": "http://json-schema.org/draft-07/schema#",
+        "title": title,
+        "description": description,
+        "type": "object",
+        "properties": {"t_s": _num("simulated time (s)"), **properties},
+        "required": ["t_s", *required],
+        "additionalProperties": True,
+    }
+
+
+RUN_INFO = _object(
+    "ismpc.RunInfo",
+    "Written once at the start of a run.",
+    {
+        "name": _str("scenario name"),
+        "robot": _str("robot name (hrp4, op3)"),
+        "foot_length_m": _num("sole length along the foot x axis (m)"),
+        "foot_width_m": _num("sole width along the foot y axis (m)"),
+        "delta_s": _num("communication step / MPC sampling time (s)"),
+        "plant": _str("plant kind (pybullet, model)"),
+    },
+    ["robot"],
+)
+
+MPC_OUTPUT = _object(
+    "ismpc.MpcOutput",
+    "IS-MPC output of one control tick (world frame).",
+    {
+        "com_position_m": _vec(3, "CoM position reference x, y, z (m)"),
+        "com_velocity_mps": _vec(3, "CoM velocity reference (m/s)"),
+        "com_acceleration_mps2": _vec(3, "CoM acceleration reference (m/s^2)"),
+        "zmp_m": _vec(3, "ZMP x, y, z_z (m), eq. (3)"),
+        "f_z_N": _num("vertical ground reaction force from QP-z (N)"),
+        "lambda_1ps2": _num("lambda = f_z / (m (z_c - z_z)) (1/s^2), eq. (6)"),
+        "com_height_ref_m": _num("absolute CoM height reference z_z + h (m), eq. (11)"),
+        "phase": _str("gait phase", ["single", "double", "flight"]),
+        "support_side": {"type": ["string", "null"], "description": "support foot: left, right, both; null in flight"},
+        "phase_time_left_s": _num("time left in the current phase (s)"),
+        "next_footstep_m": _vec(3, "adapted next footstep x, y, z (m)", nullable=True),
+        "next_footstep_yaw_rad": _num("yaw of the next footstep (rad)", nullable=True),
+        "qp_z_status": {"type": ["string", "integer"], "description": "QP-z solver status"},
+        "qp_xy_status": {"type": ["string", "integer"], "description": "QP-xy solver status"},
+        "fallback": {"type": "boolean", "description": "true when a QP failed and the fallback was applied"},
+        "tick_ms": _num("wall time of the MPC tick (ms)"),
+    },
+    ["com_position_m", "com_velocity_mps", "com_acceleration_mps2", "zmp_m", "f_z_N",
+     "lambda_1ps2", "com_height_ref_m", "phase", "support_side", "phase_time_left_s",
+     "next_footstep_m", "next_footstep_yaw_rad", "qp_z_status", "qp_xy_status", "fallback", "tick_ms"],
+)
+
+FOOTSTEP = {
+    "type": "object",
+    "properties": {
+        "x_m": _num("footstep centre x (m)"),
+        "y_m": _num("footstep centre y (m)"),
+        "z_m": _num("footstep height (m)"),
+        "yaw_rad": _num("footstep yaw (rad)"),
+        "start_s": _num("start of the single support on this footstep (s)"),
+        "single_support_s": _num("single support duration (s)"),
+        "transition_s": _num("double support (walk) or flight (run) duration after it (s)"),
+        "mode": _str("how the robot reaches the next footstep", ["walk", "run"]),
+        "com_height_m": _num("reference CoM height over the ZMP during this step (m)"),
+        "side": _str("foot", ["left", "right", "both"]),
+    },
+    "required": ["x_m", "y_m", "z_m", "yaw_rad", "start_s", "single_support_s", "transition_s",
+                 "mode", "com_height_m", "side"],
+    "additionalProperties": True,
+}
+
+PLANNER_PLAN = _object(
+    "ismpc.PlannerPlan",
+    "Footstep plan window of one tick (footsteps[0] is the current support) and the command.",
+    {
+        "footsteps": {"type": "array", "items": FOOTSTEP, "description": "footstep plan window"},
+        "commanded_vx_mps": _num("commanded sagittal velocity (m/s)"),
+        "commanded_vy_mps": _num("commanded lateral velocity (m/s)"),
+        "commanded_yaw_rate_radps": _num("commanded yaw rate (rad/s)"),
+    },
+    ["footsteps", "commanded_vx_mps", "commanded_vy_mps", "commanded_yaw_rate_radps"],
+)
+
+PLANT_STATE = _object(
+    "ismpc.PlantState",
+    "Plant measurements of one tick (world frame).",
+    {
+        "com_position_m": _vec(3, "measured whole-body CoM (m)"),
+        "com_velocity_mps": _vec(3, "measured CoM velocity (m/s)"),
+        "base_position_m": _vec(3, "base link position (m)"),
+        "base_orientation_quat_xyzw": _vec(4, "base orientation quaternion x, y, z, w"),
+        "left_force_N": _num("total normal contact force on the left sole (N)"),
+        "right_force_N": _num("total normal contact force on the right sole (N)"),
+        "zmp_measured_m": _vec(3, "measured ZMP (m); null in flight", nullable=True),
+        "joint_positions_rad": _joint_map("joint angles by joint name (rad)"),
+    },
+    ["com_position_m", "com_velocity_mps", "base_position_m", "base_orientation_quat_xyzw",
+     "left_force_N", "right_force_N", "zmp_measured_m", "joint_positions_rad"],
+)
+
+KINEMATICS_COMMAND = _object(
+    "ismpc.KinematicsCommand",
+    "Joint position commands of one tick and the IK task errors.",
+    {
+        "joint_targets_rad": _joint_map("joint position targets by joint name (rad)"),
+        "com_error_m": _num("norm of the CoM task error (m)"),
+        "foot_error_m": _num("largest foot position task error (m)"),
+    },
+    ["joint_targets_rad", "com_error_m", "foot_error_m"],
+)
+
+EVENT_KINDS = ["push", "qp_fallback", "phase_change", "fall", "run_end", "error"]
+
+EVENTS = _object(
+    "ismpc.Event",
+    "Something that happened during the run.",
+    {
+        "kind": _str("event kind", EVENT_KINDS),
+        "detail": _str("human-readable description"),
+        "data": {"type": "object", "additionalProperties": True, "description": "kind-specific data"},
+    },
+    ["kind", "detail"],
+)
+
+# topic -> JSON schema of its messages
+TOPIC_SCHEMAS: dict[str, dict] = {
+    "/run/info": RUN_INFO,
+    "/mpc/output": MPC_OUTPUT,
+    "/planner/plan": PLANNER_PLAN,
+    "/plant/state": PLANT_STATE,
+    "/kinematics/command": KINEMATICS_COMMAND,
+    "/events": EVENTS,
+}
+
+
+def footstep_payload(footstep: Footstep) -> dict:
+    """A Footstep as a /planner/plan footsteps item (region and slope included when set)."""
+    payload = dataclasses.asdict(footstep)
+    if footstep.region is None:
+        payload.pop("region")
+    return payload
+
+
+def validation_errors(topic: str, payload: dict) -> list[str]:
+    """Messages of every way `payload` breaks the schema of `topic` (needs the jsonschema package)."""
+    import jsonschema
+
+    validator = jsonschema.Draft7Validator(TOPIC_SCHEMAS[topic])
+    return [f"{'.'.join(map(str, e.path)) or '<root>'}: {e.message}" for e in validator.iter_errors(payload)]
