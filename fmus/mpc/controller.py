@@ -8,7 +8,7 @@ import numpy as np
 
 from ..common.plan import Plan
 from .dynamics import interval_matrices
-from .horizontal import build_qp_xy, relax_stability, split_xy
+from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
 from .qp import Solution, make_backend
 from .timeline import FLIGHT, PHASE_NAMES, sample_plan
@@ -69,7 +69,9 @@ class IsMpc:
     def __init__(self, params: MpcParams) -> None:
         self.params = params
         self.vmodel = VerticalModel(params)
-        self._z_backend = make_backend(params.solver)
+        # QP-z has box constraints only; its solution moves too much between ticks for a
+        # warm start to help, and 1e-7 in f_z / (m g) is far below a newton
+        self._z_backend = make_backend(params.solver, box=True, warm_start=False, eps_abs=1e-7)
         self._xy_backends = {key: make_backend(params.solver) for key in ("x", "y", "xy")}
         self.state = MpcState()
 
@@ -102,7 +104,8 @@ class IsMpc:
         x_sol, xy_status, xy_ms, fallback = self._solve_xy(hp)
 
         # first inputs and the exact one-interval prediction
-        zx, zy = x_sol[0], x_sol[C]
+        n1 = C + p.max_footsteps
+        zx, zy = x_sol[0], x_sol[n1]
         support0 = tl.phase[0] != FLIGHT
         lam0 = vpred.lambda_1ps2[0]
         phi, B, D = interval_matrices(np.array([lam0]), p.delta_s)
@@ -120,11 +123,11 @@ class IsMpc:
         steps = tl.footsteps
         fxy = fv.xy_m.copy()
         used = fv.var_slot >= 0
-        fxy[used, 0] = x_sol[2 * C + fv.var_slot[used]]
-        fxy[used, 1] = x_sol[2 * C + F + fv.var_slot[used]]
+        fxy[used, 0] = x_sol[C + fv.var_slot[used]]
+        fxy[used, 1] = x_sol[n1 + C + fv.var_slot[used]]
         feet = np.column_stack([fxy, [steps[j].z_m for j in fv.indices],
                                 [steps[j].yaw_rad for j in fv.indices]])
-        zmp_pred = np.column_stack([x_sol[:C], x_sol[C:2 * C]])
+        zmp_pred = np.column_stack([x_sol[:C], x_sol[n1:n1 + C]])
         zmp_pred[tl.phase[:C] == FLIGHT] = np.nan
 
         st.f_prev_N = float(w[0] * m * g)
@@ -132,7 +135,7 @@ class IsMpc:
         st.last_xy_solution = x_sol
         st.ticks += 1
         phase = PHASE_NAMES[int(tl.phase[0])]
-        j0 = int(tl.step[0])
+        j0 = int(tl.step[0])  # window index
         side = steps[j0].side if phase == "single" else ("none" if phase == "flight" else "both")
         tick_ms = (time.perf_counter() - t0) * 1e3
         st.tick_ms.append(tick_ms)
@@ -144,7 +147,8 @@ class IsMpc:
             zmp_m=np.array([zx, zy, tl.z_mc_m[0]]) if support0 else np.full(3, np.nan),
             f_z_N=float(w[0] * m * g), lambda_1ps2=float(lam0),
             com_height_ref_m=float(tl.z_mc_m[1] + tl.h_m[1]),
-            footsteps_m=feet, footstep_indices=fv.indices.copy(), next_footstep_index=fv.next_index,
+            footsteps_m=feet, footstep_indices=fv.indices + tl.first_index,
+            next_footstep_index=fv.next_index + tl.first_index,
             phase=phase, support_side=side, phase_time_left_s=tl.time_left_s,
             qp_z_status=zsol.status, qp_xy_status=xy_status, fallback=fallback,
             qp_z_ms=zsol.solve_ms, qp_xy_ms=xy_ms, tick_ms=tick_ms,
@@ -164,10 +168,11 @@ class IsMpc:
         self.state.fallbacks += 1
         prev = self.state.last_xy_solution
         C = p.C
-        if prev is None:   # nothing to shift: hold the plan's moving constraint (the QP's own pins)
-            prev = np.linalg.lstsq(hp.problem.H, -hp.problem.g, rcond=None)[0]
+        if prev is None:   # nothing to shift: the unconstrained minimiser of the cost
+            probs = [hp.problem] if hp.coupled else list(hp.axes)
+            prev = np.concatenate([np.linalg.lstsq(q.H, -q.g, rcond=None)[0] for q in probs])
         x = prev.copy()
-        for off in (0, C):
+        for off in (0, C + p.max_footsteps):
             x[off:off + C - 1] = prev[off + 1:off + C]
         return x, status, ms, "shifted_previous"
 
@@ -177,15 +182,11 @@ class IsMpc:
             prob = relax_stability(hp.problem) if relax else hp.problem
             sol: Solution = self._xy_backends["xy"].solve(prob)
             return sol.x, sol.status, sol.solve_ms
-        px, py = split_xy(p, hp)
+        px, py = hp.axes
         if relax:
             px, py = relax_stability(px), relax_stability(py)
         sx = self._xy_backends["x"].solve(px)
         sy = self._xy_backends["y"].solve(py)
         if not (sx.found and sy.found):
             return None, f"x:{sx.status} y:{sy.status}", sx.solve_ms + sy.solve_ms
-        C, F = p.C, p.max_footsteps
-        x = np.empty(2 * C + 2 * F)
-        x[:C], x[2 * C:2 * C + F] = sx.x[:C], sx.x[C:]
-        x[C:2 * C], x[2 * C + F:] = sy.x[:C], sy.x[C:]
-        return x, sx.status, sx.solve_ms + sy.solve_ms
+        return np.concatenate([sx.x, sy.x]), sx.status, sx.solve_ms + sy.solve_ms

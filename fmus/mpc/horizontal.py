@@ -1,11 +1,11 @@
 """QP-xy: ZMP samples and footstep adaptation (paper section 5.3, turning and section 9).
 
-Decision vector (one QP): [x_z (C), y_z (C), x_f (F), y_f (F)], the ZMP over
+Decision vector (one QP): [x_z (C), x_f (F), y_z (C), y_f (F)], the ZMP over
 the control horizon and the next F footsteps that have not touched the ground.
 Flight samples and unused footstep slots are pinned by a unit cost and carry
 no active row, so the workspace has a fixed size. When every orientation in
 the problem is zero the x and y parts share no row, and the problem splits
-into the paper's QP-x and QP-y (see split_xy).
+into the paper's QP-x and QP-y, built directly.
 """
 from __future__ import annotations
 
@@ -51,7 +51,8 @@ def footstep_vars(tl: Timeline, t_k_s: float, max_footsteps: int) -> FootstepVar
 
 @dataclass(frozen=True)
 class HorizontalProblem:
-    problem: Problem
+    problem: Problem | None                    # the coupled QP-xy (some orientation non-zero)
+    axes: tuple[Problem, Problem] | None       # QP-x and QP-y when no row couples the axes
     fvars: FootstepVars
     coupled: bool             # False: x and y share no row (yaw zero everywhere)
     omega_lip: float
@@ -65,14 +66,17 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
                 x0: np.ndarray, y0: np.ndarray, t_k_s: float,
                 prev_zmp_xy: np.ndarray | None = None,
                 swing_foot_xy: np.ndarray | None = None) -> HorizontalProblem:
-    """Build the horizontal QP. x0, y0: (position, velocity) of the CoM at t_k."""
+    """Build the horizontal QP. x0, y0: (position, velocity) of the CoM at t_k.
+
+    Variable layout: [x_z (C), x_f (F), y_z (C), y_f (F)]: the cost never couples the axes,
+    only rotated constraint rows do.
+    """
     C, P, F, d = params.C, params.P, params.max_footsteps, params.delta_s
     g = params.gravity_mps2
     fv = footstep_vars(tl, t_k_s, F)
     steps = tl.footsteps
     nJ = len(fv.indices)
-    n = 2 * C + 2 * F
-    ix_zx, ix_zy, ix_fx, ix_fy = 0, C, 2 * C, 2 * C + F
+    n1 = C + F
 
     # moving constraint centre, eq. (8): mc = Wv f + c (per axis)
     rows = np.arange(P + 1)
@@ -83,69 +87,50 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     var = fv.var_slot >= 0
     Wv = np.zeros((P + 1, F))
     Wv[:, fv.var_slot[var]] = W[:, var]
-    c_x = W[:, ~var] @ fv.xy_m[~var, 0]
-    c_y = W[:, ~var] @ fv.xy_m[~var, 1]
+    c_xy = W[:, ~var] @ fv.xy_m[~var]          # (P+1, 2)
 
     support = tl.phase[:C] != FLIGHT
-    H = np.zeros((n, n))
-    q = np.zeros(n)
-
-    # cost term 1: ||X_z - X_mc||^2 over support samples
-    E = np.zeros((C, n))
-    for off_z, off_f, c in ((ix_zx, ix_fx, c_x), (ix_zy, ix_fy, c_y)):
-        E[:] = 0.0
-        E[np.arange(C), off_z + np.arange(C)] = 1.0
-        E[:, off_f:off_f + F] = -Wv[:C]
-        Es = E[support]
-        H += 2.0 * Es.T @ Es
-        q -= 2.0 * Es.T @ c[:C][support]
-    # cost term 2: alpha ||Delta X_z||^2 between consecutive support samples
-    pair = support[1:] & support[:-1]
-    i1 = np.nonzero(pair)[0] + 1
-    for off_z, k in ((ix_zx, 0), (ix_zy, 1)):
-        Dd = np.zeros((len(i1), n))
-        Dd[np.arange(len(i1)), off_z + i1] = 1.0
-        Dd[np.arange(len(i1)), off_z + i1 - 1] = -1.0
-        H += 2.0 * params.alpha_xy * Dd.T @ Dd
-        if prev_zmp_xy is not None and support[0]:
-            H[off_z, off_z] += 2.0 * params.alpha_xy
-            q[off_z] -= 2.0 * params.alpha_xy * prev_zmp_xy[k]
-    # cost term 3: beta ||X_f - X_f^hat||^2 ; pins for unused slots and flight samples
+    sup = support.astype(float)
+    WvC = Wv[:C]
+    # per-axis cost: ||X_z - X_mc||^2 (support samples) + alpha ||Delta X_z||^2 + beta ||X_f - X^_f||^2
+    Dd = np.eye(C) - np.eye(C, k=-1)
+    keep = np.concatenate([[1.0 if (prev_zmp_xy is not None and support[0]) else 0.0],
+                           (support[1:] & support[:-1]).astype(float)])
+    H1 = np.zeros((n1, n1))
+    H1[:C, :C] = 2.0 * (np.diag(sup + (~support)) + params.alpha_xy * Dd.T @ (keep[:, None] * Dd))
+    H1[:C, C:] = -2.0 * sup[:, None] * WvC
+    H1[C:, :C] = H1[:C, C:].T
     slot_used = np.zeros(F, dtype=bool)
     slot_used[fv.var_slot[var]] = True
+    diag_f = np.where(slot_used, 2.0 * params.beta_xy, 1.0)
+    H1[C:, C:] = 2.0 * WvC.T @ (sup[:, None] * WvC) + np.diag(diag_f)
     cand = np.zeros((F, 2))
     cand[fv.var_slot[var]] = fv.xy_m[var]
-    for off_f, k in ((ix_fx, 0), (ix_fy, 1)):
-        diag = np.where(slot_used, 2.0 * params.beta_xy, 1.0)
-        H[off_f + np.arange(F), off_f + np.arange(F)] += diag
-        q[off_f:off_f + F] -= diag * cand[:, k]
-    flight_idx = np.nonzero(~support)[0]
-    for off_z in (ix_zx, ix_zy):
-        H[off_z + flight_idx, off_z + flight_idx] += 1.0
-
-    # ZMP constraints (13) in the frame of the moving region
-    half_zx, half_zy = params.zmp_box_x_m / 2, params.zmp_box_y_m / 2
-    cz, sz = _rot_rows(tl.yaw_rad[:C])
-    Cz = np.zeros((2 * C, n))
-    ar = np.arange(C)
-    for r0, (a_x, a_y), half in ((0, (cz, sz), half_zx), (C, (-sz, cz), half_zy)):
-        Cz[r0 + ar, ix_zx + ar] = a_x
-        Cz[r0 + ar, ix_zy + ar] = a_y
-        Cz[r0:r0 + C, ix_fx:ix_fx + F] = -a_x[:, None] * Wv[:C]
-        Cz[r0:r0 + C, ix_fy:ix_fy + F] = -a_y[:, None] * Wv[:C]
-    shift = np.concatenate([cz * c_x[:C] + sz * c_y[:C], -sz * c_x[:C] + cz * c_y[:C]])
-    half = np.concatenate([np.full(C, half_zx), np.full(C, half_zy)])
-    active = np.concatenate([support, support])
-    lz = np.where(active, shift - half, -INF)
-    uz = np.where(active, shift + half, INF)
+    qs = []
+    for k in (0, 1):
+        q = np.zeros(n1)
+        res = sup * c_xy[:C, k]
+        q[:C] = -2.0 * res
+        q[C:] = 2.0 * WvC.T @ res - diag_f * cand[:, k]
+        if prev_zmp_xy is not None and support[0]:
+            q[0] -= 2.0 * params.alpha_xy * prev_zmp_xy[k]
+        qs.append(q)
+    # ZMP constraints (13) in the frame of the moving region: rows R(yaw)^T (p_z - p_mc)
+    M = np.zeros((C, n1))
+    M[:, :C] = np.eye(C)
+    M[:, C:] = -WvC
+    half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
+    yaws = np.concatenate([tl.yaw_rad[:C][support], [steps[j].yaw_rad for j in fv.indices]])
+    coupled = bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
 
     # ground patch (14) and swing foot (16) as bounds on the footsteps (world frame)
-    Cb = np.zeros((2 * F, n))
-    Cb[np.arange(2 * F), ix_fx + np.arange(2 * F)] = 1.0
+    Cb = np.zeros((2 * F, 2 * n1))
+    Cb[np.arange(F), C + np.arange(F)] = 1.0
+    Cb[F + np.arange(F), n1 + C + np.arange(F)] = 1.0
     lb = np.full(2 * F, -INF)
     ub = np.full(2 * F, INF)
     # kinematic constraints (15) in the frame of the previous footstep
-    Ck = np.zeros((2 * F, n))
+    Ck = np.zeros((2 * F, 2 * n1))
     lk = np.full(2 * F, -INF)
     uk = np.full(2 * F, INF)
     for n_j, j in enumerate(fv.indices):
@@ -159,8 +144,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
             lo = np.maximum(lo, [f.region.x_min_m, f.region.y_min_m])
             hi = np.minimum(hi, [f.region.x_max_m, f.region.y_max_m])
         if j == fv.next_index and swing_foot_xy is not None:
-            lift = _liftoff_s(steps, j)
-            if t_k_s >= lift - _EPS_S:
+            if t_k_s >= _liftoff_s(steps, j) - _EPS_S:
                 reach = max(touchdown_s(steps, j) - t_k_s, d) * params.swing_speed_max_mps
                 lo = np.maximum(lo, np.asarray(swing_foot_xy) - reach)
                 hi = np.minimum(hi, np.asarray(swing_foot_xy) + reach)
@@ -175,44 +159,60 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
         hx, hy = scale * params.kin_box_x_m / 2, scale * params.kin_box_y_m / 2
         lat = params.lateral_displacement_m * (1.0 if f.side == "left" else -1.0)
         c, sn = np.cos(prev.yaw_rad), np.sin(prev.yaw_rad)
-        n_prev = n_j - 1
-        s_prev = fv.var_slot[n_prev] if n_prev >= 0 else -1
+        s_prev = fv.var_slot[n_j - 1]
         for r, (ax, ay), center, hw in ((s, (c, sn), 0.0, hx), (F + s, (-sn, c), lat, hy)):
-            Ck[r, ix_fx + s] += ax
-            Ck[r, ix_fy + s] += ay
+            Ck[r, C + s] += ax
+            Ck[r, n1 + C + s] += ay
             const = 0.0
             if s_prev >= 0:
-                Ck[r, ix_fx + s_prev] -= ax
-                Ck[r, ix_fy + s_prev] -= ay
+                Ck[r, C + s_prev] -= ax
+                Ck[r, n1 + C + s_prev] -= ay
             else:
-                px, py = fv.xy_m[n_prev] if n_prev >= 0 else (prev.x_m, prev.y_m)
+                px, py = fv.xy_m[n_j - 1]
                 const = ax * px + ay * py
             lk[r] = center - hw + const
             uk[r] = center + hw + const
 
     # stability constraint (22)/(24), with the gravity disturbance of (29)-(30)
-    lam = lambda_1ps2[:C]
-    phi, B, D = interval_matrices(lam, d)
+    phi, B, D = interval_matrices(lambda_1ps2[:C], d)
     omega = float(np.sqrt(g / max(h_end_m, 1e-3)))   # lambda_LIP = g / h^{k+C} (see NOTES)
     c_zmp, c_state, c_dist = stability_row(phi, B, D, omega)
     tw = tail_weights(omega, d, P - C)
     g_tan_x = -g * np.sin(tl.slope_rad)      # tangential gravity along +x on a ramp
-    A = np.zeros((2, n))
+    A = np.zeros((2, 2 * n1))
     b = np.zeros(2)
     tail_var = tw @ Wv[C:]
-    for r, off_z, off_f, c, x_0, gt in ((0, ix_zx, ix_fx, c_x, x0, g_tan_x),
-                                         (1, ix_zy, ix_fy, c_y, y0, np.zeros(P + 1))):
-        A[r, off_z:off_z + C] = c_zmp
-        A[r, off_f:off_f + F] = -tail_var
-        b[r] = (tw @ c[C:] - (tw @ gt[C:]) / omega**2
-                - c_state @ np.asarray(x_0) - c_dist @ gt[:C])
+    for r, x_0, gt in ((0, x0, g_tan_x), (1, y0, np.zeros(P + 1))):
+        A[r, r * n1:r * n1 + C] = c_zmp
+        A[r, r * n1 + C:(r + 1) * n1] = -tail_var
+        b[r] = (tw @ c_xy[C:, r] - (tw @ gt[C:]) / omega**2
+                - c_state @ np.asarray(x_0, dtype=float) - c_dist @ gt[:C])
 
-    Cm = np.vstack([Cz, Cb, Ck])
-    lm = np.concatenate([lz, lb, lk])
-    um = np.concatenate([uz, ub, uk])
-    yaws = np.concatenate([tl.yaw_rad[:C][support], [steps[j].yaw_rad for j in fv.indices]])
-    coupled = bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
-    return HorizontalProblem(Problem(H=H, g=q, A=A, b=b, C=Cm, l=lm, u=um), fv, coupled, omega)
+    if not coupled:   # the paper's QP-x and QP-y
+        axes = []
+        for k in (0, 1):
+            sl = slice(k * n1, (k + 1) * n1)
+            rk = slice(k * F, (k + 1) * F)
+            shift = c_xy[:C, k]
+            lz = np.where(support, shift - half[k], -INF)
+            uz = np.where(support, shift + half[k], INF)
+            axes.append(Problem(H=H1, g=qs[k], A=A[k:k + 1, sl], b=b[k:k + 1],
+                                C=np.vstack([M, Cb[rk, sl], Ck[rk, sl]]),
+                                l=np.concatenate([lz, lb[rk], lk[rk]]),
+                                u=np.concatenate([uz, ub[rk], uk[rk]])))
+        return HorizontalProblem(None, tuple(axes), fv, False, omega)
+    cz, sz = np.cos(tl.yaw_rad[:C]), np.sin(tl.yaw_rad[:C])
+    Cz = np.block([[cz[:, None] * M, sz[:, None] * M], [-sz[:, None] * M, cz[:, None] * M]])
+    shift = np.concatenate([cz * c_xy[:C, 0] + sz * c_xy[:C, 1], -sz * c_xy[:C, 0] + cz * c_xy[:C, 1]])
+    halves = np.concatenate([np.full(C, half[0]), np.full(C, half[1])])
+    active = np.concatenate([support, support])
+    H = np.zeros((2 * n1, 2 * n1))
+    H[:n1, :n1] = H1
+    H[n1:, n1:] = H1
+    problem = Problem(H=H, g=np.concatenate(qs), A=A, b=b, C=np.vstack([Cz, Cb, Ck]),
+                      l=np.concatenate([np.where(active, shift - halves, -INF), lb, lk]),
+                      u=np.concatenate([np.where(active, shift + halves, INF), ub, uk]))
+    return HorizontalProblem(problem, None, fv, True, omega)
 
 
 def _liftoff_s(steps, j: int) -> float:
@@ -220,26 +220,6 @@ def _liftoff_s(steps, j: int) -> float:
     if j >= 2 and steps[j - 2].side != "both" and steps[j - 2].mode == "run":
         return steps[j - 2].start_s + steps[j - 2].single_support_s
     return steps[j - 1].start_s
-
-
-def axis_indices(params: MpcParams, axis: int) -> tuple[np.ndarray, np.ndarray, int]:
-    """Variable, inequality-row and equality-row indices of one axis (0: x, 1: y)."""
-    C, F = params.C, params.max_footsteps
-    var = np.concatenate([axis * C + np.arange(C), 2 * C + axis * F + np.arange(F)])
-    rows = np.concatenate([axis * C + np.arange(C), 2 * C + axis * F + np.arange(F),
-                           2 * C + 2 * F + axis * F + np.arange(F)])
-    return var, rows, axis
-
-
-def split_xy(params: MpcParams, hp: HorizontalProblem) -> tuple[Problem, Problem]:
-    """QP-x and QP-y of an uncoupled problem (all orientations zero)."""
-    p = hp.problem
-    out = []
-    for axis in (0, 1):
-        var, rows, eq = axis_indices(params, axis)
-        out.append(Problem(H=p.H[np.ix_(var, var)], g=p.g[var], A=p.A[[eq]][:, var], b=p.b[[eq]],
-                           C=p.C[np.ix_(rows, var)], l=p.l[rows], u=p.u[rows]))
-    return out[0], out[1]
 
 
 def relax_stability(p: Problem, weight: float = 1e6) -> Problem:

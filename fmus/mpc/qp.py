@@ -43,9 +43,15 @@ class Solution:
 
 
 class ProxQpWorkspace:
-    """Warm-started ProxQP dense solvers, one per problem shape."""
+    """ProxQP dense solvers kept for the whole run, one per problem shape.
 
-    def __init__(self, eps_abs: float = 1e-9, max_iter: int = 200) -> None:
+    box=True: the problem's C is the identity and its rows go to ProxQP's box
+    constraints (faster for QP-z). warm_start: start from the previous result
+    (pays off when consecutive problems are close, as for QP-xy).
+    """
+
+    def __init__(self, eps_abs: float = 1e-9, max_iter: int = 200, box: bool = False,
+                 warm_start: bool = True) -> None:
         try:
             from proxsuite import proxqp
         except ImportError as exc:  # pragma: no cover - proxsuite is a dependency
@@ -53,6 +59,8 @@ class ProxQpWorkspace:
         self._proxqp = proxqp
         self._eps_abs = eps_abs
         self._max_iter = max_iter
+        self._box = box
+        self._warm = warm_start
         self._qps: dict[tuple[int, int, int], object] = {}
 
     def solve(self, p: Problem) -> Solution:
@@ -62,19 +70,22 @@ class ProxQpWorkspace:
         qp = self._qps.get(key)
         A = p.A if p.A.shape[0] else None
         b = p.b if p.A.shape[0] else None
+        rows = (None, None, None, p.l, p.u) if self._box else (p.C, p.l, p.u)
         if qp is None:
-            qp = proxqp.dense.QP(*key)
+            qp = proxqp.dense.QP(p.n, key[1], 0, True) if self._box else proxqp.dense.QP(*key)
             qp.settings.eps_abs = self._eps_abs
             qp.settings.eps_rel = 0.0
             qp.settings.max_iter = self._max_iter
             qp.settings.verbose = False
-            qp.init(p.H, p.g, A, b, p.C, p.l, p.u)
+            qp.init(p.H, p.g, A, b, *rows)
             qp.solve()
             # warm starts only once a previous result exists (proxsuite crashes otherwise)
-            qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            if self._warm:
+                qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
             self._qps[key] = qp
         else:
-            qp.update(p.H, p.g, A, b, p.C, p.l, p.u)
+            # the first equilibration is kept: recomputing it each tick costs 3x the solve
+            qp.update(p.H, p.g, A, b, *rows, update_preconditioner=False)
             qp.solve()
         ms = (time.perf_counter() - t0) * 1e3
         status = str(qp.results.info.status).split(".")[-1]
@@ -117,6 +128,6 @@ class QpsolversBackend:
         return Solution(x if ok else None, ok, "solved" if ok else "failed", ms)
 
 
-def make_backend(solver: str):
-    """The backend for a solver name: "proxqp" is the warm-started workspace."""
-    return ProxQpWorkspace() if solver == "proxqp" else QpsolversBackend(solver)
+def make_backend(solver: str, **proxqp_options):
+    """The backend for a solver name: "proxqp" is the kept ProxQP workspace."""
+    return ProxQpWorkspace(**proxqp_options) if solver == "proxqp" else QpsolversBackend(solver)

@@ -9,6 +9,7 @@ reference height z_z, where some value is needed (documented choice).
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -33,7 +34,8 @@ class Timeline:
     yaw_rad: np.ndarray        # orientation of the moving constraint region
     slope_rad: np.ndarray      # pitch of the supporting ground (0 in flight and double support)
     time_left_s: float         # time left in the current phase at t_k
-    footsteps: tuple[Footstep, ...]   # plan footsteps, padded so that every step j + 1 exists
+    footsteps: tuple[Footstep, ...]   # plan footsteps of the window, padded so that step j + 1 exists
+    first_index: int                  # index in the plan of footsteps[0]
 
     @property
     def support(self) -> np.ndarray:
@@ -48,9 +50,9 @@ def touchdown_s(footsteps: tuple[Footstep, ...], j: int) -> float:
     return footsteps[j].start_s
 
 
-def _padded(plan: Plan, t_end_s: float) -> tuple[Footstep, ...]:
+def _padded(footsteps: tuple[Footstep, ...], t_end_s: float) -> tuple[Footstep, ...]:
     """Footsteps extended, if needed, by standing still on the last one until after t_end_s."""
-    steps = list(plan.footsteps)
+    steps = list(footsteps)
     last = steps[-1]
     if last.end_s <= t_end_s + _EPS_S:
         long_s = t_end_s - last.start_s + 1.0
@@ -60,17 +62,28 @@ def _padded(plan: Plan, t_end_s: float) -> tuple[Footstep, ...]:
     return tuple(steps)
 
 
+def _window(plan: Plan, t0_s: float, t1_s: float) -> tuple[int, tuple[Footstep, ...]]:
+    """First index and footsteps whose steps overlap [t0_s, t1_s] (one before, for eq. (15))."""
+    starts = [f.start_s for f in plan.footsteps]
+    lo = max(bisect.bisect_right(starts, t0_s + _EPS_S) - 2, 0)
+    hi = bisect.bisect_right(starts, t1_s + _EPS_S) + 1
+    return lo, plan.footsteps[lo:hi]
+
+
 def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
     """Sample the plan at t_k + i delta for i = 0..n_samples."""
     t = t_k_s + delta_s * np.arange(n_samples + 1)
-    steps = _padded(plan, float(t[-1]))
+    first, window = _window(plan, t_k_s, float(t[-1]))
+    steps = _padded(window, float(t[-1]))
     start = np.array([f.start_s for f in steps])
     ss = np.array([f.single_support_s for f in steps])
     tr = np.array([f.transition_s for f in steps])
     run = np.array([f.mode == "run" for f in steps])
     z = np.array([f.z_m for f in steps])
     h = np.array([f.com_height_m for f in steps])
-    yaw = np.unwrap(np.array([f.yaw_rad for f in steps]))
+    yaw = np.array([f.yaw_rad for f in steps])
+    if np.any(np.abs(np.diff(yaw)) > np.pi):
+        yaw = np.unwrap(yaw)
     slope = np.array([f.slope_rad for f in steps])
 
     j = np.clip(np.searchsorted(start, t + _EPS_S, side="right") - 1, 0, len(steps) - 2)
@@ -90,4 +103,4 @@ def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Tim
         left = start[j0] + ss[j0] + tr[j0] - t_k_s
     return Timeline(t_s=t, step=j, phase=phase, slide=slide, z_mc_m=z_mc, h_m=h_ref,
                     yaw_rad=yaw_mc, slope_rad=slope_s, time_left_s=float(max(left, 0.0)),
-                    footsteps=steps)
+                    footsteps=steps, first_index=first)
