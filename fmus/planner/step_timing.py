@@ -1,0 +1,46 @@
+"""Step duration, length and gait mode from a commanded speed (paper section 6)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ismpc.fmus.common.plan import Mode
+
+from .params import PlannerParams
+
+
+@dataclass(frozen=True)
+class StepTiming:
+    """One step for a commanded speed: T = single_support_s + transition_s (s), L = v T (m)."""
+
+    duration_s: float        # T
+    length_m: float          # L = v T
+    single_support_s: float  # (1 - double_support_fraction) T
+    transition_s: float      # double support (walk) or flight (run): double_support_fraction T
+    mode: Mode               # "run" when L > L_max, else "walk"
+
+
+def step_duration_s(speed_mps: float, params: PlannerParams) -> float:
+    """T = T_bar (alpha + v_bar) / (alpha + v), from Delta L = alpha Delta T (section 6)."""
+    v = abs(speed_mps)
+    return params.T_bar_s * (params.alpha + params.v_bar_mps) / (params.alpha + v)
+
+
+def step_timing(speed_mps: float, params: PlannerParams) -> StepTiming:
+    """Duration, length, phase split and mode of a step at speed |speed_mps| (m/s).
+
+    v = 0 gives stepping in place (L = 0) with T = T_bar (alpha + v_bar) / alpha. With
+    params.time_quantum_s > 0 the duration and then the transition are rounded to multiples of
+    it (at least one quantum each phase) and L = v T uses the rounded T, so L / T = v holds.
+    """
+    v = abs(speed_mps)
+    duration_s = step_duration_s(v, params)
+    q = params.time_quantum_s
+    if q > 0:
+        duration_s = max(2, round(duration_s / q)) * q
+    transition_s = params.double_support_fraction * duration_s   # 20-40 % of the step
+    if q > 0:
+        transition_s = min(max(1, round(transition_s / q)), round(duration_s / q) - 1) * q
+    single_support_s = duration_s - transition_s
+    length_m = v * duration_s                                      # L = v T
+    mode: Mode = "run" if length_m > params.L_max_m else "walk"    # walk/run threshold L_max
+    return StepTiming(duration_s, length_m, single_support_s, transition_s, mode)
