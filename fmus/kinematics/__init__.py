@@ -1,1 +1,7 @@
-"""kinematics"""
+"""Kinematic controller: swing foot trajectories and whole-body inverse kinematics (Pinocchio)."""
+from .controller import ControllerOutput, KinematicController, PhaseInfo
+from .ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
+from .swing import FootPose, SwingTrajectory, plan_swing, retarget_swing
+
+__all__ = ["ControllerOutput", "FootPose", "IkTargets", "IkWeights", "KinematicController", "PhaseInfo",
+           "SwingTrajectory", "TaskErrors", "WholeBodyIk", "plan_swing", "retarget_swing"]

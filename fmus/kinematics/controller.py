@@ -1,0 +1,245 @@
+"""Kinematic controller: CoM reference + footstep plan -> joint position targets, once per MPC tick.
+
+Feet on the ground stay at their landed poses; a foot in the air follows a swing
+trajectory (``swing``) from its lift-off pose to its landing footstep, re-planned
+C2 whenever the MPC adapts that footstep. Which foot swings and when follows the
+plan's timing (``schedule``). The torso is kept upright with the mean yaw of the
+feet, the joints are pulled toward the initial posture in the null space of the
+tasks, and a few IK iterations (``ik``) per tick give the joint targets.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Literal, Mapping
+
+import numpy as np
+import pinocchio as pin
+
+from ismpc.fmus.common.errors import ConfigError, PlanError
+from ismpc.fmus.common.plan import Plan
+from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
+from ismpc.fmus.kinematics.schedule import gait_schedule
+from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
+
+
+@dataclass(frozen=True)
+class PhaseInfo:
+    """The MPC's view of the gait phase (checked against the plan timing, not used to drive it)."""
+
+    phase: Literal["single", "double", "flight"]
+    support: Literal["left", "right", "both"]
+    time_left_s: float
+
+
+@dataclass
+class FootState:
+    on_ground: bool
+    pose: FootPose                      # landed pose, or the lift-off pose while swinging
+    swing: SwingTrajectory | None = None
+
+
+@dataclass
+class ControllerState:
+    """Everything the controller carries from one tick to the next."""
+
+    t_s: float
+    q: np.ndarray
+    feet: dict[str, FootState] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ControllerOutput:
+    joint_positions_rad: dict[str, float]
+    joint_velocities_radps: dict[str, float]   # feed-forward from the task velocities
+    errors: TaskErrors
+    q: np.ndarray                               # IK configuration (Pinocchio order, free-flyer first)
+    left_sole: FootPose                         # sole targets given to the IK
+    right_sole: FootPose
+    left_on_ground: bool
+    right_on_ground: bool
+    ik_iterations: int
+    phase_agrees: bool                          # the PhaseInfo given (if any) matches the plan
+
+
+def foot_se3(pose: FootPose) -> pin.SE3:
+    return pin.SE3(sole_rotation(pose.yaw_rad, pose.slope_rad), np.array([pose.x_m, pose.y_m, pose.z_m]))
+
+
+def foot_twist(pose: FootPose, velocity: np.ndarray) -> np.ndarray:
+    """(linear, angular) world velocity of a sole moving with (x, y, z, yaw, slope) rates."""
+    # R = R_y(-slope) R_z(yaw): omega = -slope_rate e_y + R_y(-slope) yaw_rate e_z
+    tilt = sole_rotation(0.0, pose.slope_rad)
+    omega = -velocity[4] * np.array([0.0, 1.0, 0.0]) + tilt @ np.array([0.0, 0.0, velocity[3]])
+    return np.concatenate([velocity[:3], omega])
+
+
+RESET_TOLERANCE = 1e-7   # m and rad: the IK converges this far on reset
+
+
+class KinematicController:
+    """Tracks the MPC's CoM and the footstep plan with whole-body IK (pure core, Pinocchio).
+
+    delta_s: control period (s); swing_height_m: swing apex above the higher ground (m);
+    iterations_per_tick: at most this many IK iterations per step(), fewer once every task
+    error is within tolerance_m (m, and the same number in rad).
+    """
+
+    def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
+                 initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
+                 weights: IkWeights = IkWeights(), iterations_per_tick: int = 4,
+                 tolerance_m: float = 1e-5) -> None:
+        if delta_s <= 0.0:
+            raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
+        if swing_height_m < 0.0:
+            raise ConfigError(f"swing_height_m = {swing_height_m} m: give an apex height >= 0")
+        self.ik = WholeBodyIk.from_urdf(robot_urdf_path, left_sole_frame, right_sole_frame, torso_frame,
+                                        weights=weights)
+        self.ik.reference_posture_rad = np.clip(self.ik.posture_vector(initial_posture_rad),
+                                                self.ik.lower_rad, self.ik.upper_rad)
+        self.delta_s = delta_s
+        self.swing_height_m = swing_height_m
+        self.iterations_per_tick = iterations_per_tick
+        self.tolerance_m = tolerance_m
+        self.state: ControllerState | None = None
+
+    @classmethod
+    def from_robot(cls, spec, swing_height_m: float, delta_s: float | None = None, **kwargs) -> KinematicController:
+        """Controller for an ``ismpc.robots.RobotSpec`` (delta_s defaults to its MPC period)."""
+        delta_s = float(spec.mpc["delta_s"]) if delta_s is None else delta_s
+        return cls(str(spec.urdf_path), spec.left_sole_frame, spec.right_sole_frame, spec.torso_link,
+                   spec.initial_posture_rad, delta_s, swing_height_m, **kwargs)
+
+    # reset ---------------------------------------------------------------------------
+    def standing_feet(self, posture_rad: Mapping[str, float] | None = None) -> tuple[FootPose, FootPose]:
+        """Sole poses of a posture standing on flat ground at z = 0, feet midpoint at the origin."""
+        joints = self.ik.reference_posture_rad if posture_rad is None else self.ik.posture_vector(posture_rad)
+        kin = self.ik.kinematics(self.ik.configuration(joints), jacobians=False)
+        mid = 0.5 * (kin.left_sole.translation + kin.right_sole.translation)
+        shift = pin.SE3(np.eye(3), -np.array([mid[0], mid[1], 0.0]))
+        left, right = (_flat_pose(shift * sole) for sole in (kin.left_sole, kin.right_sole))
+        return replace(left, z_m=0.0), replace(right, z_m=0.0)
+
+    def reset(self, left_sole: FootPose | None = None, right_sole: FootPose | None = None,
+              joint_positions_rad: Mapping[str, float] | None = None, base_in_world: pin.SE3 | None = None,
+              com_position_m: np.ndarray | None = None, t_s: float = 0.0,
+              max_iterations: int = 100) -> ControllerOutput:
+        """Start standing on both feet at the given sole poses (default: ``standing_feet``).
+
+        With base_in_world and joint_positions_rad (a measured state) the IK starts there;
+        otherwise the posture is placed over the feet. The IK then converges on the feet,
+        the upright torso and com_position_m (default: the posture's CoM, horizontally at
+        the feet midpoint).
+        """
+        joints = (self.ik.reference_posture_rad if joint_positions_rad is None
+                  else self.ik.posture_vector(joint_positions_rad))
+        if base_in_world is None:
+            default_left, default_right = self.standing_feet(joint_positions_rad)
+        else:
+            kin = self.ik.kinematics(self.ik.configuration(joints, base_in_world), jacobians=False)
+            default_left, default_right = (_flat_pose(kin.left_sole), _flat_pose(kin.right_sole))
+        left_sole = default_left if left_sole is None else left_sole
+        right_sole = default_right if right_sole is None else right_sole
+        if base_in_world is None:
+            kin = self.ik.kinematics(self.ik.configuration(joints), jacobians=False)
+            mid_model = 0.5 * (kin.left_sole.translation + kin.right_sole.translation)
+            mid_world = 0.5 * (np.array([left_sole.x_m, left_sole.y_m, left_sole.z_m])
+                               + np.array([right_sole.x_m, right_sole.y_m, right_sole.z_m]))
+            yaw = _mean_angle(left_sole.yaw_rad, right_sole.yaw_rad)
+            rotation = sole_rotation(yaw, 0.0)
+            base_in_world = pin.SE3(rotation, mid_world - rotation @ mid_model)
+        q = self.ik.configuration(joints, base_in_world)
+        if com_position_m is None:
+            kin = self.ik.kinematics(q, jacobians=False)
+            mid = 0.5 * (np.array([left_sole.x_m, left_sole.y_m]) + np.array([right_sole.x_m, right_sole.y_m]))
+            com_position_m = np.array([mid[0], mid[1], kin.com_m[2]])
+        self.state = ControllerState(t_s=t_s, q=q, feet={
+            "left": FootState(True, left_sole), "right": FootState(True, right_sole)})
+        targets = self._targets(np.asarray(com_position_m, dtype=float), left_sole, right_sole)
+        result = self.ik.solve(q, targets, max_iterations=max_iterations, tolerance_m=RESET_TOLERANCE,
+                               tolerance_rad=RESET_TOLERANCE)
+        self.state.q = result.q
+        zero = np.zeros(6)
+        return self._output(result, self.ik.velocities(result.kinematics, np.zeros(3), zero, zero),
+                            left_sole, right_sole, True)
+
+    # step ----------------------------------------------------------------------------
+    def step(self, t_s: float, com_ref_position_m: np.ndarray, com_ref_velocity_mps: np.ndarray, plan: Plan,
+             next_footstep: FootPose | tuple | None = None, phase: PhaseInfo | None = None) -> ControllerOutput:
+        """Joint targets at t_s for the CoM reference (m, m/s) and the plan.
+
+        next_footstep: the MPC's adapted landing footstep (x, y, z, yaw, slope) of the step
+        after the current one; None uses the plan's.
+        """
+        if self.state is None:
+            raise ConfigError("KinematicController.step called before reset(): reset it on the robot's feet")
+        if t_s < self.state.t_s - 1e-9:
+            raise PlanError(f"step at t = {t_s:.4f} s after a tick at {self.state.t_s:.4f} s: time must not "
+                            "go backwards (reset the controller to start over)")
+        schedule = gait_schedule(plan, t_s)
+        if next_footstep is not None and not isinstance(next_footstep, FootPose):
+            next_footstep = FootPose(*(float(v) for v in next_footstep))
+        poses, twists = {}, {}
+        for side in ("left", "right"):
+            foot = self.state.feet[side]
+            wanted = schedule.foot(side)
+            if wanted.in_air:
+                target = self._target_pose(plan, wanted.target_index, schedule.step_index, next_footstep, foot)
+                if foot.on_ground:
+                    # lift off at the plan's instant if it lies within the last tick, else now
+                    # (a foot at rest cannot already be part-way along its swing)
+                    liftoff_s = wanted.liftoff_s if t_s - wanted.liftoff_s <= self.delta_s else t_s
+                    liftoff_s = min(liftoff_s, t_s)
+                    foot.swing = plan_swing(foot.pose, target, liftoff_s, wanted.touchdown_s, self.swing_height_m)
+                    foot.on_ground = False
+                elif foot.swing.target != target or abs(foot.swing.touchdown_s - wanted.touchdown_s) > 1e-9:
+                    foot.swing = retarget_swing(foot.swing, t_s, target, wanted.touchdown_s)
+                sample = foot.swing.sample(t_s)
+                poses[side], twists[side] = sample.pose, foot_twist(sample.pose, sample.velocity)
+            else:
+                if not foot.on_ground:
+                    # landing: stay where the swing put the foot (its target once touchdown has come)
+                    foot.pose, foot.swing, foot.on_ground = foot.swing.sample(t_s).pose, None, True
+                poses[side], twists[side] = foot.pose, np.zeros(6)
+        targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"])
+        result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
+                               tolerance_m=self.tolerance_m, tolerance_rad=self.tolerance_m)
+        self.state.q, self.state.t_s = result.q, t_s
+        v = self.ik.velocities(result.kinematics, np.asarray(com_ref_velocity_mps, dtype=float),
+                               twists["left"], twists["right"])
+        agrees = phase is None or (phase.phase == schedule.phase
+                                   and (phase.support == schedule.support or schedule.support == "none"))
+        return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _target_pose(self, plan: Plan, index: int | None, step_index: int, next_footstep: FootPose | None,
+                     foot: FootState) -> FootPose:
+        if index is None:
+            return foot.pose if foot.on_ground else foot.swing.target
+        if index == step_index + 1 and next_footstep is not None:
+            return next_footstep
+        step = plan.footsteps[index]
+        return FootPose(step.x_m, step.y_m, step.z_m, step.yaw_rad, step.slope_rad)
+
+    def _targets(self, com_m: np.ndarray, left: FootPose, right: FootPose) -> IkTargets:
+        torso = sole_rotation(_mean_angle(left.yaw_rad, right.yaw_rad), 0.0)
+        return IkTargets(com_m, foot_se3(left), foot_se3(right), torso)
+
+    def _output(self, result, v: np.ndarray, left: FootPose, right: FootPose, agrees: bool) -> ControllerOutput:
+        feet = self.state.feet
+        return ControllerOutput(
+            joint_positions_rad=self.ik.joint_positions(result.q),
+            joint_velocities_radps={n: float(x) for n, x in zip(self.ik.joint_names, v[6:])},
+            errors=result.errors, q=result.q.copy(), left_sole=left, right_sole=right,
+            left_on_ground=feet["left"].on_ground, right_on_ground=feet["right"].on_ground,
+            ik_iterations=result.iterations, phase_agrees=agrees)
+
+
+def _flat_pose(sole: pin.SE3) -> FootPose:
+    """FootPose of a sole placement: its position and heading, flat (slope 0)."""
+    yaw = math.atan2(sole.rotation[1, 0], sole.rotation[0, 0])
+    x, y, z = (float(v) for v in sole.translation)
+    return FootPose(x, y, z, yaw, 0.0)
+
+
+def _mean_angle(a_rad: float, b_rad: float) -> float:
+    return math.atan2(math.sin(a_rad) + math.sin(b_rad), math.cos(a_rad) + math.cos(b_rad))

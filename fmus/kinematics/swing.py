@@ -1,0 +1,208 @@
+"""Swing foot trajectories: polynomials from lift-off to the (adapted) landing footstep.
+
+A foot pose is (x, y, z, yaw, slope): the sole centre in the world frame (m), the
+heading about the world z axis (rad) and the pitch of the ground under the sole
+(rad, a ramp rising along +x, as ``Footstep.slope_rad``). Its rotation is
+R = R_y(-slope) R_z(yaw): the sole lies flat on the ramp, toes pointing along yaw.
+
+x, y, yaw and slope follow one quintic each from the lift-off state to the target
+with zero velocity and acceleration at touchdown. z follows two quintics joined at
+the apex, max(z_liftoff, z_target) + apex_height_m, reached halfway through the
+swing with zero vertical velocity and acceleration; the foot therefore never rises
+above the apex and lands with zero vertical velocity and acceleration.
+
+When the target moves during the swing (footstep adaptation), ``retarget_swing``
+re-plans every polynomial from the current position, velocity and acceleration
+over the remaining time, so the trajectory stays C2. An apex still ahead is
+raised if the new target is higher but never lowered. A change of the touchdown
+time after the apex re-plans the descent from the current state; a much later
+touchdown can then dip below the target height before landing (the plan's
+timing of the current step is not expected to change that late).
+Endpoints that follow the adapted footsteps as in Scianca et al. (2017), cited by
+the paper's footnote 4.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ismpc.fmus.common.errors import PlanError
+
+# Below this remaining time a retarget cannot be followed smoothly: the trajectory
+# jumps to the new target (the MPC's swing foot constraint, eq. (16), keeps such
+# late changes small).
+MIN_RETARGET_S = 1e-4
+
+
+@dataclass(frozen=True)
+class FootPose:
+    """Sole pose: position (m, world), yaw about world z (rad), ground slope along +x (rad)."""
+
+    x_m: float
+    y_m: float
+    z_m: float
+    yaw_rad: float = 0.0
+    slope_rad: float = 0.0
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.x_m, self.y_m, self.z_m, self.yaw_rad, self.slope_rad])
+
+    @staticmethod
+    def from_array(values: np.ndarray) -> FootPose:
+        return FootPose(*(float(v) for v in values[:5]))
+
+    def rotation(self) -> np.ndarray:
+        """Rotation matrix of the sole in the world frame, R_y(-slope) R_z(yaw)."""
+        return sole_rotation(self.yaw_rad, self.slope_rad)
+
+
+def sole_rotation(yaw_rad: float, slope_rad: float) -> np.ndarray:
+    """R_y(-slope) R_z(yaw): the sole normal is the normal of a ramp rising along +x by slope."""
+    cy, sy = math.cos(yaw_rad), math.sin(yaw_rad)
+    cs, ss = math.cos(-slope_rad), math.sin(-slope_rad)
+    r_y = np.array([[cs, 0.0, ss], [0.0, 1.0, 0.0], [-ss, 0.0, cs]])
+    r_z = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    return r_y @ r_z
+
+
+@dataclass(frozen=True)
+class Quintic:
+    """Polynomial sum_k c_k tau^k in tau = (t - t0_s) / (t1_s - t0_s), held constant outside [t0, t1]."""
+
+    t0_s: float
+    t1_s: float
+    coeffs: tuple[float, ...]   # c_0 .. c_5
+
+    def sample(self, t_s: float) -> tuple[float, float, float]:
+        """Value, first and second time derivative at t_s (units of the value per s, s^2)."""
+        c = self.coeffs
+        duration_s = self.t1_s - self.t0_s
+        if duration_s <= 0.0 or t_s >= self.t1_s:
+            return sum(c), 0.0, 0.0
+        if t_s <= self.t0_s:
+            return c[0], c[1] / duration_s, 2 * c[2] / duration_s**2
+        tau = (t_s - self.t0_s) / duration_s
+        p = ((((c[5] * tau + c[4]) * tau + c[3]) * tau + c[2]) * tau + c[1]) * tau + c[0]
+        dp = (((5 * c[5] * tau + 4 * c[4]) * tau + 3 * c[3]) * tau + 2 * c[2]) * tau + c[1]
+        ddp = ((20 * c[5] * tau + 12 * c[4]) * tau + 6 * c[3]) * tau + 2 * c[2]
+        return p, dp / duration_s, ddp / duration_s**2
+
+
+def quintic(t0_s: float, t1_s: float, start: tuple[float, float, float],
+            end: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> Quintic:
+    """Quintic from (p, v, a) at t0_s to (p, v, a) at t1_s; a non-positive duration gives a constant."""
+    p0, v0, a0 = start
+    p1, v1, a1 = end
+    duration_s = t1_s - t0_s
+    if duration_s <= 0.0:
+        return Quintic(t0_s, t0_s, (p1, 0.0, 0.0, 0.0, 0.0, 0.0))
+    c0, c1, c2 = p0, v0 * duration_s, 0.5 * a0 * duration_s**2
+    # end conditions in normalised time tau = 1
+    r0 = p1 - (c0 + c1 + c2)
+    r1 = v1 * duration_s - (c1 + 2 * c2)
+    r2 = a1 * duration_s**2 - 2 * c2
+    c3 = 10 * r0 - 4 * r1 + 0.5 * r2
+    c4 = -15 * r0 + 7 * r1 - r2
+    c5 = 6 * r0 - 3 * r1 + 0.5 * r2
+    return Quintic(t0_s, t1_s, (c0, c1, c2, c3, c4, c5))
+
+
+@dataclass(frozen=True)
+class SwingSample:
+    """Swing foot pose, velocity and acceleration at one instant: arrays over (x, y, z, yaw, slope)."""
+
+    pose: FootPose
+    velocity: np.ndarray       # m/s, m/s, m/s, rad/s, rad/s
+    acceleration: np.ndarray   # m/s^2, ..., rad/s^2
+
+
+@dataclass(frozen=True)
+class SwingTrajectory:
+    """State of one swing: the polynomials, the target and the timing (s)."""
+
+    liftoff_s: float
+    apex_s: float
+    touchdown_s: float
+    apex_height_m: float
+    liftoff_z_m: float          # ground height the foot left (m)
+    apex_z_m: float
+    target: FootPose
+    axes: tuple[Quintic, ...]   # x, y, yaw, slope over the remaining swing
+    rise: Quintic               # z up to the apex (constant at apex_z_m after apex_s)
+    fall: Quintic               # z from the apex to the target
+
+    def sample(self, t_s: float) -> SwingSample:
+        """Pose, velocity and acceleration at t_s (held at the ends outside the swing)."""
+        x, y, yaw, slope = (axis.sample(t_s) for axis in self.axes)
+        z = self.rise.sample(t_s) if t_s < self.apex_s else self.fall.sample(t_s)
+        rows = (x, y, z, yaw, slope)
+        return SwingSample(
+            pose=FootPose(*(r[0] for r in rows)),
+            velocity=np.array([r[1] for r in rows]),
+            acceleration=np.array([r[2] for r in rows]),
+        )
+
+
+def _unwrap_near(angle_rad: float, reference_rad: float) -> float:
+    """angle + 2 pi k closest to reference (yaw interpolation takes the short way round)."""
+    return reference_rad + math.remainder(angle_rad - reference_rad, 2.0 * math.pi)
+
+
+def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_s: float,
+               apex_height_m: float) -> SwingTrajectory:
+    """Swing from a foot at rest on the ground at liftoff_s to target at touchdown_s."""
+    if not touchdown_s >= liftoff_s:
+        raise PlanError(f"swing touchdown at {touchdown_s:.4f} s precedes lift-off at {liftoff_s:.4f} s: "
+                        "the plan's step timing must increase")
+    if apex_height_m < 0.0:
+        raise PlanError(f"swing apex height {apex_height_m} m is negative: give a height >= 0 m")
+    rest = np.zeros(5)
+    trajectory = SwingTrajectory(
+        liftoff_s=liftoff_s, apex_s=0.5 * (liftoff_s + touchdown_s), touchdown_s=touchdown_s,
+        apex_height_m=apex_height_m, liftoff_z_m=liftoff.z_m, apex_z_m=liftoff.z_m, target=liftoff,
+        axes=(), rise=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
+        fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
+    )
+    return _replan(trajectory, liftoff_s, liftoff.as_array(), rest, rest, target, touchdown_s,
+                   liftoff.z_m)
+
+
+def retarget_swing(trajectory: SwingTrajectory, t_s: float, target: FootPose,
+                   touchdown_s: float | None = None) -> SwingTrajectory:
+    """Re-plan from the state at t_s to a new target (and touchdown time), C2 at t_s."""
+    touchdown_s = trajectory.touchdown_s if touchdown_s is None else touchdown_s
+    now = trajectory.sample(t_s)
+    return _replan(trajectory, t_s, now.pose.as_array(), now.velocity, now.acceleration, target,
+                   touchdown_s, trajectory.liftoff_z_m)
+
+
+def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity: np.ndarray,
+            acceleration: np.ndarray, target: FootPose, touchdown_s: float,
+            liftoff_ground_z_m: float) -> SwingTrajectory:
+    goal = target.as_array()
+    goal[3] = _unwrap_near(goal[3], pose[3])
+    if touchdown_s - t_s < MIN_RETARGET_S:
+        hold = tuple(quintic(t_s, t_s, (0, 0, 0), (g, 0, 0)) for g in goal)
+        return replace(trajectory, apex_s=t_s, touchdown_s=max(touchdown_s, t_s), target=target,
+                       axes=(hold[0], hold[1], hold[3], hold[4]), rise=hold[2], fall=hold[2])
+    axes = tuple(quintic(t_s, touchdown_s, (pose[i], velocity[i], acceleration[i]), (goal[i], 0, 0))
+                 for i in (0, 1, 3, 4))
+    apex_z_m = max(liftoff_ground_z_m, goal[2]) + trajectory.apex_height_m
+    # Never lower an apex still ahead: the re-planned rise is then the old one plus a monotone
+    # correction, so it cannot overshoot, and the clearance planned at lift-off is kept.
+    apex_z_m = max(apex_z_m, trajectory.apex_z_m, pose[2])
+    z_state = (pose[2], velocity[2], acceleration[2])
+    apex_s = trajectory.apex_s
+    if not t_s < apex_s < touchdown_s:
+        # apex already passed (or pushed past the new touchdown): only the descent is left
+        apex_s = t_s if t_s >= trajectory.apex_s else 0.5 * (t_s + touchdown_s)
+    if apex_s > t_s:
+        rise = quintic(t_s, apex_s, z_state, (apex_z_m, 0, 0))
+        fall = quintic(apex_s, touchdown_s, (apex_z_m, 0, 0), (goal[2], 0, 0))
+    else:
+        rise = quintic(t_s, t_s, (0, 0, 0), (pose[2], 0, 0))
+        fall = quintic(t_s, touchdown_s, z_state, (goal[2], 0, 0))
+    return replace(trajectory, apex_s=apex_s, touchdown_s=touchdown_s, apex_z_m=apex_z_m,
+                   target=target, axes=axes, rise=rise, fall=fall)
