@@ -136,8 +136,10 @@ def test_region_is_the_patch_shrunk_by_the_footprint():
 def test_fit_toward_moves_back_until_inside():
     m = ElevationMap(Terrain(patches=(Patch((-1.0, 1.0), (-1.0, 1.0), 0.0), Patch((1.0, 2.0), (-1.0, 1.0), 0.1))))
     x, y = m.fit_toward(1.05, 0.1, 0.0, (0.7, 0.1), FOOT)
-    assert y == pytest.approx(0.1) and 1.0 - 0.11 - 0.005 <= x <= 1.0 - 0.11 + 1e-9
+    assert y == pytest.approx(0.1) and x == pytest.approx(1.0 - 0.11, abs=1e-9)   # first fitting point
     assert m.footprint_surface(x, y, 0.0, FOOT).z_m == 0.0
+    assert m.footprint_surface(1.11, 0.1, 0.0, FOOT).z_m == 0.1     # flush on the upper side
+    assert m.fit_toward(1.05, 0.1, 0.0, (1.04, 0.1), FOOT) is None  # no point of the segment fits
 
 
 def test_overhang_lookup_over_an_interval():

@@ -166,7 +166,7 @@ def test_footstep_straddling_a_patch_edge_is_moved_back():
     # right foot nominally at 4 x 0.2829 = 1.1314 m: its footprint crosses the edge at 1.2 m
     moved = next(f for f in fs[1:] if f.side == "right" and f.x_m > 1.0)
     assert moved.x_m < 4 * nominal - 0.03
-    assert 1.2 - 0.11 - 0.005 <= moved.x_m <= 1.2 - 0.11 + 1e-9 and moved.z_m == 0.0
+    assert moved.x_m == pytest.approx(1.2 - 0.11, abs=1e-9) and moved.z_m == 0.0   # flush with the riser
     after = fs[fs.index(moved) + 1]
     assert after.x_m - moved.x_m == pytest.approx(nominal)    # next step relative to the moved one
 
@@ -194,7 +194,7 @@ def test_ramp_footsteps_carry_the_slope():
     terrain = Terrain(patches=(Patch((-1.0, 1.0), (-1.0, 1.0), 0.0), Patch((2.5, 6.0), (-1.0, 1.0), top)),
                       ramps=(Ramp((1.0, 2.5), (-1.0, 1.0), 0.0, 8.0),))
     _, plan = walk(0.3, terrain, horizon_s=14.0)
-    on_ramp = [f for f in plan.footsteps[1:] if 1.0 + 0.11 <= f.x_m <= 2.5 - 0.11]
+    on_ramp = [f for f in plan.footsteps[1:] if 1.0 + 0.11 - 1e-6 <= f.x_m <= 2.5 - 0.11 + 1e-6]
     assert len(on_ramp) >= 3
     for f in on_ramp:
         assert f.slope_rad == pytest.approx(slope) and f.z_m == pytest.approx(math.tan(slope) * (f.x_m - 1.0))

@@ -108,10 +108,13 @@ class ElevationMap:
                           foot_size_m: tuple[float, float]) -> Surface | None:
         """The surface that wholly holds the foot rectangle (and is the ground under all of it)."""
         corners = footprint_corners_m(x_m, y_m, yaw_rad, foot_size_m)
-        tops = [self._top_height_m(cx, cy) for cx, cy in corners]
+        # the ground under the foot is sampled just inside its corners: a foot flush with the
+        # riser of a higher step stands on the lower patch
+        inner = footprint_corners_m(x_m, y_m, yaw_rad, (foot_size_m[0] - 2e-6, foot_size_m[1] - 2e-6))
+        tops = [self._top_height_m(cx, cy) for cx, cy in inner]
         for s in self.surfaces:
-            if all(s.contains(cx, cy) and s.height_at_m(cx) >= top - _TOL_M
-                   for (cx, cy), top in zip(corners, tops)):
+            if all(s.contains(cx, cy) and s.height_at_m(ix) >= top - _TOL_M
+                   for (cx, cy), (ix, _), top in zip(corners, inner, tops)):
                 return s
         return None
 
@@ -120,21 +123,38 @@ class ElevationMap:
         return self.footprint_surface(x_m, y_m, yaw_rad, foot_size_m) is not None
 
     def fit_toward(self, x_m: float, y_m: float, yaw_rad: float, toward_xy_m: tuple[float, float],
-                   foot_size_m: tuple[float, float],
-                   resolution_m: float = 0.005) -> tuple[float, float] | None:
+                   foot_size_m: tuple[float, float]) -> tuple[float, float] | None:
         """Move (x, y) along the segment toward toward_xy_m until the foot fits (section 6).
 
-        Returns the first fitting point, scanning back in steps of at most resolution_m, or
-        None when not even toward_xy_m fits.
+        Returns the first point of the segment where the foot rectangle is wholly inside one
+        surface, or None when no point of it fits. A foot translated along a line stays inside
+        a rectangle over one interval of the line, so each surface gives its interval exactly.
         """
-        tx, ty = toward_xy_m
-        distance_m = math.hypot(tx - x_m, ty - y_m)
-        n = max(1, int(math.ceil(distance_m / resolution_m)))
-        for i in range(n + 1):
-            a = i / n
-            px, py = x_m + a * (tx - x_m), y_m + a * (ty - y_m)
-            if self.fits(px, py, yaw_rad, foot_size_m):
-                return (px, py)
+        corners = footprint_corners_m(x_m, y_m, yaw_rad, foot_size_m)
+        d = np.array(toward_xy_m, dtype=float) - (x_m, y_m)
+        lows, highs = corners.min(axis=0), corners.max(axis=0)
+        candidates = []
+        for s in self.surfaces:
+            a_lo, a_hi = 0.0, 1.0
+            for axis, (s_lo, s_hi) in enumerate((s.x_m, s.y_m)):
+                # s_lo <= low + a d and high + a d <= s_hi
+                lo_gap, hi_gap = s_lo - lows[axis], s_hi - highs[axis]   # fits() allows _TOL_M more
+                if abs(d[axis]) < 1e-15:
+                    if lo_gap > _TOL_M or hi_gap < -_TOL_M:
+                        a_lo = 2.0
+                    continue
+                if d[axis] > 0:
+                    a_lo, a_hi = max(a_lo, lo_gap / d[axis]), min(a_hi, hi_gap / d[axis])
+                else:
+                    a_lo, a_hi = max(a_lo, hi_gap / d[axis]), min(a_hi, lo_gap / d[axis])
+            if a_lo <= a_hi:
+                candidates.append((a_lo, a_hi))
+        for a_lo, a_hi in sorted(candidates):
+            # the first point inside the rectangle; scan on if another surface lies above it there
+            for a in np.linspace(a_lo, a_hi, max(2, int(math.hypot(*d) * (a_hi - a_lo) / 0.005) + 1)):
+                px, py = x_m + a * d[0], y_m + a * d[1]
+                if self.fits(px, py, yaw_rad, foot_size_m):
+                    return (float(px), float(py))
         return None
 
     def footstep_region(self, x_m: float, y_m: float, yaw_rad: float,
