@@ -14,7 +14,7 @@ from typing import Any
 from .scenario_keys import (SCENARIO, Boolean, Integer, Interval, Kind, ListOf, Number, String,
                             Table, Vector3)
 from .scenario_types import Problem
-from .scenario_yaml import Node, Origin, describe
+from .scenario_yaml import Invalid, Node, Origin, describe
 
 BAD = object()   # a value that failed its check (already reported)
 _OVERLAP_EPS_M = 1e-9
@@ -34,6 +34,8 @@ class _Checker:
         self.problems.append(Problem(origin.file, origin.line, path, message))
 
     def check(self, node: Node, kind: Kind, path: str) -> Any:
+        if isinstance(node.value, Invalid):
+            return BAD   # unreadable YAML value, already reported
         method = getattr(self, f"_{type(kind).__name__.lower()}")
         return method(node, kind, path)
 
@@ -90,7 +92,7 @@ class _Checker:
             got = (f"a list of {len(node.value)}" if node.is_list else describe(node.value))
             self.report(node.origin, path, f"expected {what}, got {got}")
             return BAD
-        values = [self._number(item, Number(), f"{path}[{i}]") for i, item in enumerate(node.value)]
+        values = [self.check(item, Number(), f"{path}[{i}]") for i, item in enumerate(node.value)]
         return BAD if any(v is BAD for v in values) else tuple(values)
 
     def _interval(self, node: Node, kind: Interval, path: str) -> Any:
@@ -135,7 +137,7 @@ class _Checker:
         if len(node.value) < kind.min_items:
             self.report(node.origin, path, f"needs at least {kind.min_items} entry")
             return BAD
-        return [self._table(item, kind.item, f"{path}[{i}]") for i, item in enumerate(node.value)]
+        return [self.check(item, kind.item, f"{path}[{i}]") for i, item in enumerate(node.value)]
 
 
 def name_missing(node: Node, name: str) -> bool:
@@ -227,12 +229,20 @@ def _check_mpc(root: Node, values: dict, checker: _Checker) -> None:
     if (not overrides or values.get("robot") is None
             or any(p.key_path.startswith("mpc") for p in checker.problems)):
         return
-    from ismpc.fmus.mpc.params import DEFAULT_MPC
-
     try:
-        DEFAULT_MPC[values["robot"]].with_overrides(overrides)
+        robot_mpc_params(values["robot"]).with_overrides(overrides)
     except Exception as exc:   # any rejection by MpcParams is a problem of the file, not a crash
         checker.report(node_at(root, ["mpc"]).origin, "mpc", str(exc))
+
+
+def robot_mpc_params(robot: str):
+    """The robot's MpcParams: from ismpc.robots.load_robot when it loads, else the paper's table."""
+    try:
+        from ismpc.robots import load_robot
+        return load_robot(robot).mpc_params()
+    except Exception:   # robot package unavailable or incomplete: the built-in defaults
+        from ismpc.fmus.mpc.params import DEFAULT_MPC
+        return DEFAULT_MPC[robot]
 
 
 def installed_solvers() -> list[str]:

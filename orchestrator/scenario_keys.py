@@ -12,7 +12,10 @@ from typing import Union
 
 from ismpc.fmus.mpc.params import MpcParams
 
-ROBOT_NAMES = ("hrp4", "op3")
+try:   # the robot package is the authority on which robots exist
+    from ismpc.robots import ROBOT_NAMES
+except ImportError:   # pragma: no cover - robots package not importable
+    ROBOT_NAMES = ("hrp4", "op3")
 MODES = ("walk", "run")
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9._-]*$"
 SLOPE_LIMIT_DEG = 30.0

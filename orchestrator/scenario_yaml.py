@@ -51,18 +51,37 @@ class Node:
         return isinstance(self.value, list)
 
 
+_PLAIN_TAGS = {yaml.MappingNode: "tag:yaml.org,2002:map", yaml.SequenceNode: "tag:yaml.org,2002:seq"}
+
+
 def _convert(ynode: yaml.Node, file: str, line_known: bool, loader: _Loader,
-             problems: list[Problem], path: str) -> Node:
+             problems: list[Problem], path: str, parents: tuple[int, ...] = ()) -> Node:
     origin = Origin(file, ynode.start_mark.line + 1 if line_known else None)
+
+    def bad(message: str) -> Node:
+        problems.append(Problem(file, origin.line, path, message))
+        return Node(Invalid(), origin)
+
+    if id(ynode) in parents:
+        return bad("an alias refers to a value that contains it (recursive YAML)")
+    parents = parents + (id(ynode),)
+    if type(ynode) in _PLAIN_TAGS and ynode.tag != _PLAIN_TAGS[type(ynode)]:
+        return bad(f"unsupported YAML tag {ynode.tag!r}: write a plain mapping or list")
     if isinstance(ynode, yaml.MappingNode):
-        loader.flatten_mapping(ynode)   # `<<: *anchor` merge keys
+        try:
+            loader.flatten_mapping(ynode)   # `<<: *anchor` merge keys
+        except yaml.YAMLError as exc:
+            return bad(f"invalid merge key: {getattr(exc, 'problem', None) or exc}")
         out = Node({}, origin)
         for knode, vnode in ynode.value:
             kline = Origin(file, knode.start_mark.line + 1 if line_known else None)
-            key = _scalar(knode, loader)
+            try:
+                key = _scalar(knode, loader)
+            except yaml.YAMLError:
+                key = Invalid()
             if not isinstance(key, str):
                 problems.append(Problem(file, kline.line, path,
-                                        f"keys must be strings, got {describe(key)}"))
+                                        f"keys must be plain strings, got {describe(key)}"))
                 continue
             sub = f"{path}.{key}" if path else key
             if key in out.value:
@@ -70,20 +89,20 @@ def _convert(ynode: yaml.Node, file: str, line_known: bool, loader: _Loader,
                 problems.append(Problem(file, kline.line, sub,
                                         f"duplicate key (first written at line {first})"))
                 continue
-            out.value[key] = _convert(vnode, file, line_known, loader, problems, sub)
+            out.value[key] = _convert(vnode, file, line_known, loader, problems, sub, parents)
             out.key_origins[key] = kline
         return out
     if isinstance(ynode, yaml.SequenceNode):
-        return Node([_convert(v, file, line_known, loader, problems, f"{path}[{i}]")
+        return Node([_convert(v, file, line_known, loader, problems, f"{path}[{i}]", parents)
                      for i, v in enumerate(ynode.value)], origin)
     try:
         return Node(_scalar(ynode, loader), origin)
-    except yaml.YAMLError as exc:
-        problems.append(Problem(file, origin.line, path, f"unsupported YAML value: {exc}"))
-        return Node(_Invalid(), origin)
+    except yaml.YAMLError:
+        return bad(f"unsupported YAML tag {ynode.tag!r}: write a plain number, string, "
+                   "true/false or null")
 
 
-class _Invalid:
+class Invalid:
     """Placeholder for a scalar that could not be read (already reported)."""
 
 
@@ -95,11 +114,22 @@ def _scalar(ynode: yaml.Node, loader: _Loader) -> Any:
     return loader.construct_object(ynode, deep=True)
 
 
+def _single_node(text: str) -> yaml.Node | None:
+    loader = _Loader(text)   # the reader checks the characters here (yaml.reader.ReaderError)
+    try:
+        return loader.get_single_node()
+    finally:
+        loader.dispose()
+
+
 def parse_yaml(text: str, file: str) -> tuple[Node | None, list[Problem]]:
     """Compose a one-document YAML text into a Node tree; None with problems when it cannot be read."""
-    loader = _Loader(text)
     try:
-        ynode = loader.get_single_node()
+        ynode = _single_node(text)
+    except yaml.reader.ReaderError as exc:
+        line = text[:exc.position].count("\n") + 1
+        return None, [Problem(file, line, "", f"not valid YAML: unacceptable character "
+                              f"#x{exc.character:04x} (control characters are not allowed)")]
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         detail = exc.problem or "syntax error"
@@ -109,8 +139,6 @@ def parse_yaml(text: str, file: str) -> tuple[Node | None, list[Problem]]:
                               f"not valid YAML: {detail}")]
     except yaml.YAMLError as exc:
         return None, [Problem(file, None, "", f"not valid YAML: {exc}")]
-    finally:
-        loader.dispose()
     if ynode is None:
         return None, [Problem(file, 1, "", "the file is empty: a scenario needs at least "
                               "`robot`, `duration_s` and one of `command` or `footsteps`")]
@@ -133,7 +161,7 @@ def describe(value: Any) -> str:
         return "a list"
     if isinstance(value, dict):
         return "a mapping"
-    if isinstance(value, _Invalid):
+    if isinstance(value, Invalid):
         return "an unreadable value"
     return f"a {type(value).__name__}"
 
@@ -173,13 +201,11 @@ def apply_override(root: Node, text: str) -> Problem | None:
                        "command[1].vx_mps=0.5")
     origin = Origin(source, None)
     problems: list[Problem] = []
-    loader = _Loader(value_text)
     try:
-        ynode = loader.get_single_node()
+        ynode = _single_node(value_text)
     except yaml.YAMLError as exc:
-        return Problem(source, None, path, f"value is not valid YAML: {exc}")
-    finally:
-        loader.dispose()
+        detail = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        return Problem(source, None, path, f"value is not valid YAML: {detail}")
     new = (Node(None, origin) if ynode is None
            else _convert(ynode, source, False, _Loader(""), problems, path))
     if problems:
