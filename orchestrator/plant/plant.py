@@ -1,0 +1,201 @@
+"""PybulletPlant: the physically simulated robot on the scenario's terrain.
+
+One PyBullet client per plant (pybullet_utils.bullet_client), so several
+plants can live in one process. Time is an integer count of physics steps.
+Joints are position servos limited to their URDF efforts; a push is an
+external force at the base's centre of mass during the physics steps that
+follow apply_push. A fall (latched) is a link other than a foot touching the
+ground, or the base link origin below the robot's fall_base_height_m above
+the ground under it.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pybullet
+from pybullet_utils import bullet_client
+
+from ...fmus.common.errors import ConfigError
+from ...fmus.common.terrain import Terrain
+from ...fmus.mpc.params import GRAVITY_MPS2
+from ...robots import RobotSpec
+from .measurement import CONTACT_FORCE_MIN_N, Measurement, events_only, frozen, summarize_contacts
+from .robot import RobotBody, base_pose, load_body, place_standing, whole_body_com
+from .world import World, build_world, ground_height_m
+
+DEFAULT_SOLVER_ITERATIONS = 20
+DEFAULT_POSITION_GAIN = 0.1      # PyBullet POSITION_CONTROL gains: stable standing at 20 iterations
+DEFAULT_VELOCITY_GAIN = 1.0
+
+
+class PybulletPlant:
+    """The robot of spec standing on terrain; step() advances the physics, measure() reads it."""
+
+    def __init__(self, robot: RobotSpec, terrain: Terrain | None = None, physics_rate_hz: float = 1000.0,
+                 gui: bool = False, friction: float = 1.0,
+                 solver_iterations: int = DEFAULT_SOLVER_ITERATIONS,
+                 position_gain: float = DEFAULT_POSITION_GAIN,
+                 velocity_gain: float = DEFAULT_VELOCITY_GAIN,
+                 start_x_m: float = 0.0, start_y_m: float = 0.0, start_yaw_rad: float = 0.0) -> None:
+        if not physics_rate_hz > 0:
+            raise ConfigError(f"plant.physics_rate_hz must be positive, got {physics_rate_hz!r}")
+        if friction < 0:
+            raise ConfigError(f"plant.friction must be >= 0, got {friction!r}")
+        if solver_iterations < 1:
+            raise ConfigError(f"plant.solver_iterations must be >= 1, got {solver_iterations!r}")
+        self.spec = robot
+        self.terrain = terrain if terrain is not None else Terrain()
+        self.physics_rate_hz = float(physics_rate_hz)
+        self.gui = gui
+        self.friction = float(friction)
+        self.solver_iterations = int(solver_iterations)
+        self.position_gain, self.velocity_gain = float(position_gain), float(velocity_gain)
+        self.start = (float(start_x_m), float(start_y_m), float(start_yaw_rad))
+        mode = pybullet.GUI if gui else pybullet.DIRECT
+        self.client = bullet_client.BulletClient(connection_mode=mode)
+        self.world: World | None = None
+        self.body: RobotBody | None = None
+        self.reset()
+
+    # -- lifecycle -------------------------------------------------------------------------
+    def reset(self, x_m: float | None = None, y_m: float | None = None, yaw_rad: float | None = None,
+              lift_m: float = 0.0) -> None:
+        """Rebuild the world and stand the robot in its initial posture, at rest, time 0.
+
+        (x_m, y_m) is the midpoint of the soles and yaw_rad the heading (default: the start pose
+        given to the constructor); the soles are lift_m above the ground there (0: on it)."""
+        x = self.start[0] if x_m is None else x_m
+        y = self.start[1] if y_m is None else y_m
+        yaw = self.start[2] if yaw_rad is None else yaw_rad
+        ground_z = ground_height_m(self.terrain, x, y)
+        if ground_z is None:
+            raise ConfigError(f"start position ({x}, {y}) is not on any terrain patch or ramp: "
+                              f"move it onto the ground")
+        c = self.client
+        c.resetSimulation()
+        c.setGravity(0, 0, -GRAVITY_MPS2)
+        c.setPhysicsEngineParameter(fixedTimeStep=1.0 / self.physics_rate_hz,
+                                    numSolverIterations=self.solver_iterations, numSubSteps=0)
+        self.world = build_world(c, self.terrain, self.friction)
+        self.body = load_body(c, self.spec)
+        place_standing(c, self.body, self.spec, x, y, yaw, ground_z, lift_m)
+        self._tick = 0
+        self._pushes: list[list] = []      # [force_N, physics steps left]
+        self._fall_reason, self._fall_time_s = "", None
+        self._overhang = False
+        self._wall_start = time.perf_counter()
+        self._targets = dict(self.spec.initial_posture_rad)
+        self._send_targets()
+
+    def close(self) -> None:
+        """Disconnect the PyBullet client (the plant is unusable afterwards)."""
+        if self.client is not None:
+            self.client.disconnect()
+            self.client = None
+
+    def __enter__(self) -> "PybulletPlant":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- inputs ----------------------------------------------------------------------------
+    @property
+    def t_s(self) -> float:
+        return self._tick / self.physics_rate_hz
+
+    def _send_targets(self) -> None:
+        names = self.spec.joint_names
+        n = len(names)
+        self.client.setJointMotorControlArray(
+            self.body.body_id, self.body.indices, pybullet.POSITION_CONTROL,
+            targetPositions=[self._targets[j] for j in names], targetVelocities=[0.0] * n,
+            forces=list(self.body.efforts_Nm), positionGains=[self.position_gain] * n,
+            velocityGains=[self.velocity_gain] * n)
+
+    def apply_push(self, force_N, duration_s: float) -> None:
+        """Apply force_N (world frame, N) at the base's CoM during the next duration_s of physics."""
+        force = [float(v) for v in force_N]
+        if len(force) != 3:
+            raise ConfigError(f"a push force must be a 3-vector in N, got {force_N!r}")
+        steps = self._steps(duration_s, "push duration_s")
+        self._pushes.append([force, steps])
+
+    def _steps(self, duration_s: float, what: str) -> int:
+        steps = round(duration_s * self.physics_rate_hz)
+        if duration_s < 0 or abs(steps - duration_s * self.physics_rate_hz) > 1e-6:
+            raise ConfigError(f"{what} = {duration_s} s is not a non-negative multiple of the physics "
+                              f"step {1.0 / self.physics_rate_hz} s; change it or plant.physics_rate_hz")
+        return steps
+
+    def step(self, duration_s: float, joint_targets_rad: dict[str, float] | None = None) -> None:
+        """Hold the joint position targets (rad; joints not named keep theirs) for duration_s."""
+        if joint_targets_rad:
+            unknown = sorted(set(joint_targets_rad) - set(self._targets))
+            if unknown:
+                raise ConfigError(f"unknown joint(s) {unknown}; valid: {', '.join(self.spec.joint_names)}")
+            self._targets.update({k: float(v) for k, v in joint_targets_rad.items()})
+            self._send_targets()
+        c, body = self.client, self.body
+        step_simulation, contact_points = c.stepSimulation, c.getContactPoints   # bound once: hot loop
+        for _ in range(self._steps(duration_s, "step duration_s")):
+            if self._pushes:
+                com = c.getBasePositionAndOrientation(body.body_id)[0]
+                for push in self._pushes:
+                    c.applyExternalForce(body.body_id, -1, push[0], com, pybullet.WORLD_FRAME)
+                    push[1] -= 1
+                self._pushes = [p for p in self._pushes if p[1] > 0]
+            step_simulation()
+            self._tick += 1
+            link, overhang = events_only(contact_points(bodyA=body.body_id), body, self.world)
+            self._overhang |= overhang
+            if link is not None:
+                self._fall(f"link {body.link_names[link]} touched the ground")
+        self._check_base_height()
+        if self.gui:     # pace a GUI run at real time
+            time.sleep(max(0.0, self.t_s - (time.perf_counter() - self._wall_start)))
+
+    # -- state -----------------------------------------------------------------------------
+    def _fall(self, reason: str) -> None:
+        if not self._fall_reason:
+            self._fall_reason, self._fall_time_s = f"{reason} at t = {self.t_s:.3f} s", self.t_s
+
+    def _check_base_height(self) -> None:
+        pos, _ = base_pose(self.client, self.body)
+        ground = ground_height_m(self.terrain, pos[0], pos[1])
+        ground = self.world.floor_z_m if ground is None else ground
+        height = pos[2] - ground
+        if height < self.spec.fall_base_height_m:
+            self._fall(f"base {height:.3f} m above the ground, below {self.spec.fall_base_height_m} m")
+
+    def measure(self) -> Measurement:
+        """The current state; overhang_contact covers the physics steps since the last measure()."""
+        c, body = self.client, self.body
+        com, com_vel = whole_body_com(c, body)
+        pos, quat = base_pose(c, body)
+        com_b = np.array(c.getBasePositionAndOrientation(body.body_id)[0])
+        v_com_b, omega = (np.array(v) for v in c.getBaseVelocity(body.body_id))
+        states = c.getJointStates(body.body_id, body.indices)
+        names = self.spec.joint_names
+        contacts = summarize_contacts(c.getContactPoints(bodyA=body.body_id), body, self.world)
+        overhang = self._overhang or contacts.overhang
+        self._overhang = False
+        return Measurement(
+            t_s=self.t_s, com_position_m=frozen(com), com_velocity_mps=frozen(com_vel),
+            base_position_m=frozen(pos), base_orientation_quat_xyzw=frozen(quat),
+            base_linear_velocity_mps=frozen(v_com_b + np.cross(omega, pos - com_b)),
+            base_angular_velocity_radps=frozen(omega),
+            joint_positions_rad={n: s[0] for n, s in zip(names, states)},
+            joint_velocities_radps={n: s[1] for n, s in zip(names, states)},
+            left_force_N=contacts.left_force_N, right_force_N=contacts.right_force_N,
+            left_contact=contacts.left_force_N > CONTACT_FORCE_MIN_N,
+            right_contact=contacts.right_force_N > CONTACT_FORCE_MIN_N,
+            zmp_m=frozen(contacts.zmp_m), fallen=bool(self._fall_reason),
+            fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang)
+
+    def real_time_factor(self) -> float:
+        """Simulated time over wall time since the last reset (> 1: faster than real time)."""
+        wall = time.perf_counter() - self._wall_start
+        return self.t_s / wall if wall > 0 else math.inf
