@@ -15,8 +15,8 @@ import yaml
 from .scenario_types import Problem
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads `1e-5` (no dot) as a float."""
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """Safe loader (libyaml when available) that also reads `1e-5` (no dot) as a float."""
 
 
 _Loader.add_implicit_resolver(
