@@ -35,7 +35,8 @@ def _drive(controller, plan, com_of_t, t_end_s, next_footstep_of_t=lambda t: Non
     ik = controller.ik
     for k in range(1, int(round(t_end_s / controller.delta_s)) + 1):
         t = k * controller.delta_s
-        out = controller.step(t, com_of_t(t), np.zeros(3), plan, next_footstep_of_t(t))
+        com_velocity = (com_of_t(t + 1e-6) - com_of_t(t - 1e-6)) / 2e-6
+        out = controller.step(t, com_of_t(t), com_velocity, plan, next_footstep_of_t(t))
         kin = ik.kinematics(out.q, jacobians=False)
         log.append((t, out, kin))
         assert np.all(out.q[7:] >= ik.lower_rad) and np.all(out.q[7:] <= ik.upper_rad)
@@ -125,6 +126,23 @@ def test_swing_sole_clears_the_ground_by_the_apex_height(walked):
     assert all(in_air)
 
 
+def test_velocity_feedforward_realises_the_task_velocities(walked):
+    controller = walked["controller"]
+    worst = {"com": 0.0, "stance": 0.0, "swing": 0.0}
+    for t, out, _ in walked["log"]:
+        kin = controller.ik.kinematics(out.q)
+        com_velocity = (walked["com"](t + 1e-6) - walked["com"](t - 1e-6)) / 2e-6
+        worst["com"] = max(worst["com"], np.linalg.norm(kin.com_jacobian @ out.v - com_velocity))
+        worst["stance"] = max(worst["stance"], np.linalg.norm(kin.left_sole_jacobian @ out.v))
+        if not out.right_on_ground:
+            swing = controller.state.feet["right"].swing
+            if swing is not None and swing.touchdown_s > t:
+                sample = swing.sample(t)
+                linear = kin.right_sole_jacobian[:3] @ out.v
+                worst["swing"] = max(worst["swing"], np.linalg.norm(linear - sample.velocity[:3]))
+    assert worst["com"] < 1e-3 and worst["stance"] < 1e-3 and worst["swing"] < 1e-2
+
+
 def test_phase_info_is_checked_against_the_plan():
     spec = load_robot("hrp4")
     controller = KinematicController.from_robot(spec, swing_height_m=0.05)
@@ -134,7 +152,8 @@ def test_phase_info_is_checked_against_the_plan():
     com = controller.ik.kinematics(start.q, jacobians=False).com_m
     good = controller.step(0.01, com, np.zeros(3), plan, phase=PhaseInfo("single", "left", 0.69))
     bad = controller.step(0.02, com, np.zeros(3), plan, phase=PhaseInfo("double", "both", 0.1))
-    assert good.phase_agrees and not bad.phase_agrees
+    late = controller.step(0.03, com, np.zeros(3), plan, phase=PhaseInfo("single", "left", 0.4))
+    assert good.phase_agrees and not bad.phase_agrees and not late.phase_agrees
     with pytest.raises(PlanError, match="backwards"):
         controller.step(0.0, com, np.zeros(3), plan)
 
@@ -178,3 +197,60 @@ def test_running_step_has_a_flight_with_both_feet_in_the_air():
     assert out.left_on_ground and _sole_error_m(kin.left_sole, FootPose(steps[2].x_m, steps[2].y_m, 0.0)) < 1e-3
     out, kin = by_time[round(steps[3].start_s, 6)]
     assert out.right_on_ground and _sole_error_m(kin.right_sole, FootPose(steps[3].x_m, steps[3].y_m, 0.0)) < 1e-3
+
+
+@pytest.mark.parametrize("height_m, slope_deg", [(0.08, 0.0), (-0.08, 0.0), (0.25 * math.tan(math.radians(8)), 8.0)],
+                         ids=["stair_up", "stair_down", "ramp_8deg"])
+def test_swing_lands_flat_on_a_stair_or_a_ramp(height_m, slope_deg):
+    spec = load_robot("hrp4")
+    controller = KinematicController.from_robot(spec, swing_height_m=0.05)
+    start = controller.reset()
+    left, right = start.left_sole, start.right_sole
+    com0 = controller.ik.kinematics(start.q, jacobians=False).com_m
+    plan = _plan([(left.x_m, left.y_m, 0.0, "left", 0.7, 0.2, "walk"),
+                  (0.25, right.y_m, 0.0, "right", 0.7, 0.2, "walk")], com0[2])
+    slope = math.radians(slope_deg)
+    target = FootPose(0.25, right.y_m, height_m, 0.0, slope)
+
+    def com(t):
+        return com0 + np.array([0.1 * _smooth(t / 0.9), 0.8 * left.y_m * math.sin(math.pi * _smooth(t / 0.8)),
+                                0.5 * height_m * _smooth(t / 0.9)])
+
+    log = _drive(controller, plan, com, 0.8, lambda t: target)
+    _, out, kin = next(entry for entry in log if abs(entry[0] - 0.7) < 1e-9)
+    assert out.right_on_ground and _sole_error_m(kin.right_sole, target) < 1e-3
+    # the sole normal is the ground normal (ramp rising along +x)
+    normal = np.array([-math.sin(slope), 0.0, math.cos(slope)])
+    assert np.allclose(kin.right_sole.rotation[:, 2], normal, atol=1e-4)
+    # the swing apex clears the higher of the two grounds
+    apex = max(k.right_sole.translation[2] for t, _, k in log if t < 0.7)
+    assert apex == pytest.approx(max(height_m, 0.0) + 0.05, abs=1e-3)
+    assert max(np.linalg.norm(k.com_m - com(t)) for t, _, k in log) < 1e-3
+
+
+def test_reset_on_turned_feet_keeps_the_torso_at_their_mean_yaw():
+    spec = load_robot("hrp4")
+    controller = KinematicController.from_robot(spec, swing_height_m=0.05)
+    left = FootPose(1.0 - 0.09 * math.sin(0.2), 2.0 + 0.09 * math.cos(0.2), 0.1, 0.2, 0.0)
+    right = FootPose(1.0 + 0.09 * math.sin(0.4), 2.0 - 0.09 * math.cos(0.4), 0.1, 0.4, 0.0)
+    out = controller.reset(left, right)
+    assert out.errors.max_position_m < 1e-6 and out.errors.max_rotation_rad < 1e-6
+    torso = controller.ik.kinematics(out.q, jacobians=False).torso_rotation
+    assert math.atan2(torso[1, 0], torso[0, 0]) == pytest.approx(0.3, abs=1e-6)
+    assert np.allclose(torso[:, 2], [0.0, 0.0, 1.0], atol=1e-6)   # upright
+
+
+def test_reset_from_a_measured_state_keeps_the_feet_where_they_are():
+    spec = load_robot("hrp4")
+    controller = KinematicController.from_robot(spec, swing_height_m=0.05)
+    base = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.5), np.array([0.3, -0.2, 0.74]))
+    measured = dict(spec.initial_posture_rad)
+    out = controller.reset(joint_positions_rad=measured, base_in_world=base)
+    kin_measured = controller.ik.kinematics(controller.ik.configuration(
+        controller.ik.posture_vector(measured), base), jacobians=False)
+    assert _sole_error_m(kin_measured.left_sole, out.left_sole) < 1e-12
+    kin = controller.ik.kinematics(out.q, jacobians=False)
+    assert _sole_error_m(kin.left_sole, out.left_sole) < 1e-6
+    assert _sole_error_m(kin.right_sole, out.right_sole) < 1e-6
+    mid = 0.5 * (kin.left_sole.translation + kin.right_sole.translation)
+    assert np.allclose(kin.com_m[:2], mid[:2], atol=1e-6)            # CoM over the feet

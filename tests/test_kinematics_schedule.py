@@ -32,6 +32,7 @@ def test_walking_single_support_swings_the_other_foot_to_the_next_footstep():
     assert not s.left.in_air
     assert s.right.in_air and s.right.target_index == 2
     assert s.right.liftoff_s == pytest.approx(0.3) and s.right.touchdown_s == pytest.approx(1.0)
+    assert s.phase_end_s == pytest.approx(1.0)
 
 
 def test_walking_double_support_has_both_feet_down():
@@ -50,6 +51,7 @@ def test_running_single_support_lands_the_swing_foot_after_the_flight():
 def test_flight_has_both_feet_in_the_air_and_the_stance_foot_heads_two_footsteps_on():
     s = gait_schedule(RUN, 1.25)  # flight of step 1
     assert (s.step_index, s.phase, s.support) == (1, "flight", "none")
+    assert s.phase_end_s == pytest.approx(1.35)
     assert s.left.in_air and s.right.in_air
     assert s.left.target_index == 2 and s.left.touchdown_s == pytest.approx(1.35)
     # the right foot lifted off at the end of its single support, lands on footstep 3
@@ -57,12 +59,21 @@ def test_flight_has_both_feet_in_the_air_and_the_stance_foot_heads_two_footsteps
     assert s.right.liftoff_s == pytest.approx(1.2) and s.right.touchdown_s == pytest.approx(1.8)
 
 
-def test_after_the_plan_both_feet_stand():
-    s = gait_schedule(WALK, 10.0)
-    assert s.support == "both" and not s.left.in_air and not s.right.in_air
+def test_before_and_after_the_plan_both_feet_stand():
+    for t in (10.0, -1.0):
+        s = gait_schedule(RUN if t < 0 else WALK, t)
+        assert s.support == "both" and not s.left.in_air and not s.right.in_air
 
 
 def test_flight_at_the_end_of_the_plan_has_no_target_for_the_lifted_foot():
     s = gait_schedule(RUN, RUN.footsteps[-1].start_s + 0.35)
     lifted = s.foot(RUN.footsteps[-1].side)
     assert s.phase == "flight" and lifted.in_air and lifted.target_index is None
+
+
+def test_a_tick_computed_as_k_times_delta_lands_on_the_phase_boundary():
+    boundary_s = RUN.footsteps[2].start_s
+    k = round(boundary_s / 0.01)
+    for t in (k * 0.01, boundary_s - 1e-12):
+        s = gait_schedule(RUN, t)
+        assert s.step_index == 2 and s.phase == "single"

@@ -25,7 +25,8 @@ from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, r
 
 @dataclass(frozen=True)
 class PhaseInfo:
-    """The MPC's view of the gait phase (checked against the plan timing, not used to drive it)."""
+    """The MPC's view of the gait phase: checked against the plan timing (within one tick) and
+    reported in ``ControllerOutput.phase_agrees``; the plan alone drives the feet."""
 
     phase: Literal["single", "double", "flight"]
     support: Literal["left", "right", "both"]
@@ -51,9 +52,10 @@ class ControllerState:
 @dataclass(frozen=True)
 class ControllerOutput:
     joint_positions_rad: dict[str, float]
-    joint_velocities_radps: dict[str, float]   # feed-forward from the task velocities
+    joint_velocities_radps: dict[str, float]   # feed-forward realising the task velocities
     errors: TaskErrors
     q: np.ndarray                               # IK configuration (Pinocchio order, free-flyer first)
+    v: np.ndarray                               # its generalised velocity (nv), base twist first
     left_sole: FootPose                         # sole targets given to the IK
     right_sole: FootPose
     left_on_ground: bool
@@ -207,8 +209,10 @@ class KinematicController:
         self.state.q, self.state.t_s = result.q, t_s
         v = self.ik.velocities(result.kinematics, np.asarray(com_ref_velocity_mps, dtype=float),
                                twists["left"], twists["right"])
-        agrees = phase is None or (phase.phase == schedule.phase
-                                   and (phase.support == schedule.support or schedule.support == "none"))
+        agrees = phase is None or (
+            phase.phase == schedule.phase
+            and (phase.support == schedule.support or schedule.support == "none")
+            and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
 
     def _target_pose(self, plan: Plan, index: int | None, step_index: int, next_footstep: FootPose | None,
@@ -229,7 +233,7 @@ class KinematicController:
         return ControllerOutput(
             joint_positions_rad=self.ik.joint_positions(result.q),
             joint_velocities_radps={n: float(x) for n, x in zip(self.ik.joint_names, v[6:])},
-            errors=result.errors, q=result.q.copy(), left_sole=left, right_sole=right,
+            errors=result.errors, q=result.q.copy(), v=v, left_sole=left, right_sole=right,
             left_on_ground=feet["left"].on_ground, right_on_ground=feet["right"].on_ground,
             ik_iterations=result.iterations, phase_agrees=agrees)
 

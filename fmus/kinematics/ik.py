@@ -230,7 +230,7 @@ class WholeBodyIk:
         jac = self._stacked_jacobian(kin)
         rhs = np.concatenate([com_velocity_mps, left_sole_twist, right_sole_twist, np.zeros(3)])
         row_w = self._row_weights
-        hessian = jac.T @ (row_w[:, None] * jac) + (w.posture + w.damping) * np.eye(self.model.nv)
+        hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(self.model.nv)
         return np.linalg.solve(hessian, jac.T @ (row_w * rhs))
 
     @property

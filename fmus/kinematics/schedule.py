@@ -12,11 +12,12 @@ transition_s: double support (walk) or flight (run).
   j + 1 at the end of the step; foot s_j lifts off at the start of the flight
   and is already on its way to footstep j + 2 (its own swing of step j + 1), so
   its trajectory is one smooth curve through the next single support.
-- A stance footstep (side "both") and any time after the plan's last step: both
-  feet on the ground.
+- A stance footstep (side "both"), any time before the plan's first step and after
+  its last one: both feet on the ground.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -44,6 +45,7 @@ class GaitSchedule:
     support: Literal["left", "right", "both", "none"]
     left: FootSchedule
     right: FootSchedule
+    phase_end_s: float = math.inf   # when the current phase ends (s)
 
     def foot(self, side: Foot) -> FootSchedule:
         return self.left if side == "left" else self.right
@@ -76,24 +78,28 @@ def gait_schedule(plan: Plan, t_s: float) -> GaitSchedule:
     steps = plan.footsteps
     j = current_step_index(plan, t_s)
     ground = FootSchedule(in_air=False)
-    if j is None or steps[j].side == "both":
-        phase = "double" if j is not None and t_s >= steps[j].start_s + steps[j].single_support_s else "single"
-        return GaitSchedule(len(steps) if j is None else j, "double" if j is None else phase, "both",
-                            ground, ground)
+    if j is None:
+        return GaitSchedule(len(steps), "double", "both", ground, ground)
+    if t_s < steps[0].start_s:   # the plan has not started: stand
+        return GaitSchedule(0, "double", "both", ground, ground, steps[0].start_s)
     step = steps[j]
+    single_end_s = step.start_s + step.single_support_s
+    phase_end_s = single_end_s if t_s < single_end_s else step.end_s
+    if step.side == "both":
+        phase = "single" if t_s < single_end_s else "double"
+        return GaitSchedule(j, phase, "both", ground, ground, phase_end_s)
     support: Foot = step.side
     has_next = j + 1 < len(steps)
-    single_end_s = step.start_s + step.single_support_s
     toward_next = FootSchedule(True, step.start_s, landing_time_s(step), j + 1 if has_next else None)
     if t_s < single_end_s:
         feet = {support: ground, OTHER[support]: toward_next}
-        return GaitSchedule(j, "single", support, feet["left"], feet["right"])
+        return GaitSchedule(j, "single", support, feet["left"], feet["right"], phase_end_s)
     if step.mode == "walk":
-        return GaitSchedule(j, "double", "both", ground, ground)
+        return GaitSchedule(j, "double", "both", ground, ground, phase_end_s)
     # flight: the support foot lifts off toward footstep j + 2
     if j + 2 < len(steps):
         ahead = FootSchedule(True, single_end_s, landing_time_s(steps[j + 1]), j + 2)
     else:
         ahead = FootSchedule(True, single_end_s, step.end_s + step.end_s - step.start_s, None)
     feet = {support: ahead, OTHER[support]: toward_next}
-    return GaitSchedule(j, "flight", "none", feet["left"], feet["right"])
+    return GaitSchedule(j, "flight", "none", feet["left"], feet["right"], phase_end_s)
