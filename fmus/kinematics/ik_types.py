@@ -19,8 +19,8 @@ class IkWeights:
     foot_position: float = 10.0
     foot_rotation: float = 1.0
     torso: float = 0.1
-    posture: float = 1e-4
-    damping: float = 1e-6
+    posture: float = 1e-4       # null-space pull toward the reference posture; also regularises dq
+    damping: float = 1e-6       # constant Levenberg-Marquardt damping
     error_damping: float = 1.0  # adds error_damping * (1/2) e^T W e to the damping (Sugihara 2011)
     max_step_rad: float = 0.5   # cap on |dq| per iteration (keeps the linearisation valid)
 
