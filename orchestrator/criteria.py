@@ -126,7 +126,7 @@ def _max_speed_error(record: RunRecord, limit_mps: float) -> CriterionResult:
 
 
 def evaluate_criteria(criteria: Criteria, record: RunRecord) -> dict[str, CriterionResult]:
-    """Result of every enabled criterion, keyed by its scenario key, in the order of SCENARIOS.md."""
+    """Result of every enabled criterion, keyed by its scenario key, in SCENARIOS.md order."""
     results: dict[str, CriterionResult] = {}
     if criteria.no_fall:
         fell = record.fell_at_s is not None

@@ -25,7 +25,7 @@ from .scenario_yaml import apply_override, parse_yaml
 __all__ = [
     "CommandSegment", "Criteria", "FootstepSpec", "Problem", "Push", "Scenario", "ScenarioError",
     "ROBOT_NAMES", "default_com_height_m", "keys_markdown", "load_scenario", "parse_scenario",
-    "validate_file",
+    "validate_file", "validate_text",
 ]
 
 

@@ -44,17 +44,22 @@ class _Checker:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             self.report(node.origin, path, f"expected a number, got {describe(v)}")
             return BAD
-        if not math.isfinite(v):
-            self.report(node.origin, path, f"expected a finite number, got {v!r}")
+        try:
+            x = float(v)
+        except OverflowError:   # an integer beyond the float range
+            x = math.inf
+        if not math.isfinite(x):
+            self.report(node.origin, path, f"expected a finite number, got {describe(v)[:40]}")
             return BAD
-        rules = [(kind.minimum, lambda b: v >= b, ">="), (kind.exclusive_minimum, lambda b: v > b, ">"),
-                 (kind.exclusive_maximum, lambda b: v < b, "<"), (kind.maximum, lambda b: v <= b, "<=")]
-        failed = [f"{op} {b:g}" for b, ok, op in rules if b is not None and not ok(b)]
-        if failed:
+        rules = [(kind.minimum, lambda b: x >= b, ">="),
+                 (kind.exclusive_minimum, lambda b: x > b, ">"),
+                 (kind.exclusive_maximum, lambda b: x < b, "<"),
+                 (kind.maximum, lambda b: x <= b, "<=")]
+        if any(b is not None and not ok(b) for b, ok, _ in rules):
             limits = " and ".join(f"{op} {b:g}" for b, _, op in rules if b is not None)
             self.report(node.origin, path, f"must be {limits}, got {v!r}")
             return BAD
-        return float(v)
+        return x
 
     def _integer(self, node: Node, kind: Integer, path: str) -> Any:
         v = node.value
@@ -78,8 +83,8 @@ class _Checker:
             self.report(node.origin, path, f"expected a string, got {describe(v)}")
             return BAD
         if kind.choices is not None and v not in kind.choices:
-            self.report(node.origin, path, f"unknown {kind.what} {v!r}{did_you_mean(v, kind.choices)}"
-                        f" (valid: {', '.join(kind.choices)})")
+            self.report(node.origin, path, f"unknown {kind.what} {v!r}"
+                        f"{did_you_mean(v, kind.choices)} (valid: {', '.join(kind.choices)})")
             return BAD
         if kind.pattern is not None and not re.match(kind.pattern, v):
             self.report(node.origin, path, f"invalid {kind.what} {v!r}: use letters, digits, "
@@ -108,14 +113,16 @@ class _Checker:
 
     def _table(self, node: Node, kind: Table, path: str) -> Any:
         if not node.is_mapping:
-            self.report(node.origin, path, f"expected a mapping of keys, got {describe(node.value)}")
+            self.report(node.origin, path,
+                        f"expected a mapping of keys, got {describe(node.value)}")
             return BAD
         out: dict[str, Any] = {}
         prefix = f"{path}." if path else ""
         for name, child in node.value.items():
             key = kind.get(name)
             if key is None:
-                hint = did_you_mean(name, kind.names()) or f"; valid keys: {', '.join(kind.names())}"
+                hint = (did_you_mean(name, kind.names())
+                        or f"; valid keys: {', '.join(kind.names())}")
                 self.report(node.key_origins[name], prefix + name, f"unknown key {name!r}{hint}")
             elif child.value is None:
                 continue   # null means the default; a required null is reported below

@@ -1,4 +1,4 @@
-"""Every key of a scenario file, in one table that drives the validator, the JSON Schema and the docs.
+"""Every key of a scenario file, in one table: it drives the validator, the JSON Schema, the docs.
 
 A key's value is described by a *kind* (Number, Integer, Boolean, String,
 Interval, Vector3, Table, ListOf). Cross-key rules (times increasing, patches
@@ -167,7 +167,8 @@ PLANNER = Table((
     Key("alpha", POSITIVE, "alpha of the step timing law T = T_bar (alpha + v_bar) / (alpha + v), "
         "in m/s", default="robot's"),
     Key("T_bar_s", POSITIVE, "nominal step duration T_bar in s", default="robot's"),
-    Key("L_bar_m", POSITIVE, "nominal step length L_bar in m (v_bar = L_bar / T_bar)", default="robot's"),
+    Key("L_bar_m", POSITIVE, "nominal step length L_bar in m (v_bar = L_bar / T_bar)",
+        default="robot's"),
     Key("L_max_m", POSITIVE, "longest walking step in m; longer steps run", default="robot's"),
     Key("double_support_fraction", RATIO, "share of the step spent in double support (walk) or "
         "flight (run), between 0 and 1 exclusive (the paper uses 0.2-0.4)", default="robot's"),

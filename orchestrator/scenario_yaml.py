@@ -51,7 +51,8 @@ class Node:
         return isinstance(self.value, list)
 
 
-_PLAIN_TAGS = {yaml.MappingNode: "tag:yaml.org,2002:map", yaml.SequenceNode: "tag:yaml.org,2002:seq"}
+_PLAIN_TAGS = {yaml.MappingNode: "tag:yaml.org,2002:map",
+               yaml.SequenceNode: "tag:yaml.org,2002:seq"}
 
 
 def _convert(ynode: yaml.Node, file: str, line_known: bool, loader: _Loader,
@@ -77,7 +78,7 @@ def _convert(ynode: yaml.Node, file: str, line_known: bool, loader: _Loader,
             kline = Origin(file, knode.start_mark.line + 1 if line_known else None)
             try:
                 key = _scalar(knode, loader)
-            except yaml.YAMLError:
+            except (yaml.YAMLError, ValueError):
                 key = Invalid()
             if not isinstance(key, str):
                 problems.append(Problem(file, kline.line, path,
@@ -100,6 +101,8 @@ def _convert(ynode: yaml.Node, file: str, line_known: bool, loader: _Loader,
     except yaml.YAMLError:
         return bad(f"unsupported YAML tag {ynode.tag!r}: write a plain number, string, "
                    "true/false or null")
+    except ValueError as exc:   # e.g. an integer of more than 4300 digits
+        return bad(f"unreadable value: {exc}")
 
 
 class Invalid:
@@ -123,7 +126,7 @@ def _single_node(text: str) -> yaml.Node | None:
 
 
 def parse_yaml(text: str, file: str) -> tuple[Node | None, list[Problem]]:
-    """Compose a one-document YAML text into a Node tree; None with problems when it cannot be read."""
+    """Compose a one-document YAML text into a Node tree (None, with problems, if unreadable)."""
     try:
         ynode = _single_node(text)
     except yaml.reader.ReaderError as exc:

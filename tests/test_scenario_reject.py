@@ -68,6 +68,13 @@ CASES = {
     "number for a string": (BASE + "name: 3\n", [(5, "name", "expected a string, got 3")]),
     "infinite number": (BASE.replace("10", ".inf"),
                         [(2, "duration_s", "expected a finite number, got inf")]),
+    "not-a-number": (BASE.replace("0.3}", ".nan}"),
+                     [(4, "command[0].vx_mps", "expected a finite number, got nan")]),
+    "integer beyond floats": (BASE.replace("10", "1" + "0" * 400),
+                              [(2, "duration_s", "expected a finite number, got 1000")]),
+    "integer beyond reading": (BASE + "seed: " + "9" * 5000 + "\n",
+                               [(5, "seed", "unreadable value: Exceeds the limit")]),
+    "impossible date": (BASE + "seed: 2001-13-45\n", [(5, "seed", "unreadable value")]),
     "bad name": (BASE + "name: ../x\n", [(5, "name", "invalid name '../x'")]),
     "mpc solver not a string": (BASE + "mpc: {solver: 3}\n", [(5, "mpc.solver", "expected a string")]),
     "mpc flag not a bool": (BASE + "mpc: {footstep_adaptation: 0}\n",
@@ -161,7 +168,8 @@ CASES = {
     "bad YAML": (BASE + "terrain: {patches: [\n", [(6, "", "not valid YAML")]),
     "tab indentation": (BASE + "terrain:\n\tpatches: []\n", [(6, "", "not valid YAML")]),
     "two documents": (BASE + "---\nrobot: op3\n", [(5, "", "not valid YAML: expected a single document")]),
-    "unsupported tag": (BASE + "seed: !!python/object:os.system x\n", [(5, "seed", "unsupported YAML tag 'tag:yaml.org,2002:python/object:os.system'")]),
+    "unsupported tag": (BASE + "seed: !!python/object:os.system x\n",
+                        [(5, "seed", "unsupported YAML tag 'tag:yaml.org,2002:python/object:os")]),
 }
 
 
