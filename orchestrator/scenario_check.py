@@ -86,7 +86,7 @@ class _Checker:
             self.report(node.origin, path, f"unknown {kind.what} {v!r}"
                         f"{did_you_mean(v, kind.choices)} (valid: {', '.join(kind.choices)})")
             return BAD
-        if kind.pattern is not None and not re.match(kind.pattern, v):
+        if kind.pattern is not None and not re.fullmatch(kind.pattern.strip("^$"), v):
             self.report(node.origin, path, f"invalid {kind.what} {v!r}: use letters, digits, "
                         f"'.', '_' and '-', starting with a letter or digit")
             return BAD
