@@ -1,10 +1,34 @@
-"""`ismpc build_fmus` (not available yet)."""
+"""`ismpc build-fmus --out DIR`: write DIR/planner.fmu, DIR/mpc.fmu, DIR/kinematics.fmu (FMI 2.0 CS)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
 
 
-def add_arguments(parser):
-    pass
+def add_arguments(parser) -> None:
+    parser.add_argument("--out", type=Path, default=Path("build/fmus"),
+                        help="output folder (default: build/fmus)")
+    parser.add_argument("--only", choices=("planner", "mpc", "kinematics"), action="append",
+                        help="build only this FMU (repeatable)")
+    parser.add_argument("--markdown", action="store_true",
+                        help="also print the variable tables and host requirements (README text)")
 
 
 def run(args) -> int:
-    print("ismpc build_fmus: not available yet")
-    return 2
+    from ismpc.fmus.build import build_fmus, fmu_variables_markdown, host_requirements_markdown
+    from ismpc.fmus.common.errors import IsmpcError
+
+    kinds = tuple(args.only) if args.only else ("planner", "mpc", "kinematics")
+    try:
+        paths = build_fmus(args.out, kinds)
+    except IsmpcError as exc:
+        print(f"ismpc build-fmus: {exc}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path)
+    if args.markdown:
+        print()
+        print(host_requirements_markdown())
+        for path in paths:
+            print(fmu_variables_markdown(path))
+    return 0

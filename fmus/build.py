@@ -1,0 +1,141 @@
+"""Build the planner, MPC and kinematics FMUs (FMI 2.0 co-simulation, pythonfmu).
+
+build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu and kinematics.fmu.
+Each FMU carries the ismpc modules it needs under a unique top-level name
+(ismpc.fmus.fmi_bundle), so that several FMUs share one interpreter safely and
+the host needs no ismpc installation; its modelDescription.xml is completed by
+ismpc.fmus.fmi_model_description (units, variabilities, ModelStructure) and
+passes fmpy.validation.validate_fmu with no problem.
+"""
+from __future__ import annotations
+
+import importlib
+import re
+import sys
+import sysconfig
+import tempfile
+from pathlib import Path
+
+from ismpc.fmus.common.errors import ConfigError
+from ismpc.fmus.fmi_bundle import Bundle, bundle_name, stage_bundle
+from ismpc.fmus.fmi_model_description import fix_fmu
+
+_COMMON = ("fmus/common", "fmus/fmi_variables.py", "fmus/fmi_plan_codec.py")
+# kind -> (what the FMU carries, "module:attribute" of its variable table)
+FMUS: dict[str, tuple[Bundle, str]] = {
+    "planner": (Bundle("planner", "fmus/planner/fmu_adapter.py",
+                       _COMMON + ("fmus/planner", "fmus/fmi_planner_io.py",
+                                  "fmus/fmi_terrain_codec.py", "robots")),
+                "ismpc.fmus.fmi_planner_io:VARIABLES"),
+    "mpc": (Bundle("mpc", "fmus/mpc/fmu_adapter.py",
+                   _COMMON + ("fmus/mpc", "fmus/fmi_mpc_io.py", "robots")),
+            "ismpc.fmus.fmi_mpc_io:VARIABLES"),
+    "kinematics": (Bundle("kinematics", "fmus/kinematics/fmu_adapter.py",
+                          _COMMON + ("fmus/kinematics", "fmus/fmi_kinematics_io.py", "robots")),
+                   "ismpc.fmus.fmi_kinematics_io:VARIABLES"),
+}
+# third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
+RUNTIME_PACKAGES = {
+    "planner": ("numpy", "yaml"),
+    "mpc": ("numpy", "scipy", "qpsolvers", "proxsuite", "yaml"),
+    "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
+}
+
+
+def variable_table(kind: str):
+    module, attr = FMUS[kind][1].split(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def build_fmu(kind: str, out_dir: Path) -> Path:
+    """Build out_dir/<kind>.fmu and return its path."""
+    from pythonfmu.builder import FmuBuilder
+
+    if kind not in FMUS:
+        raise ConfigError(f"unknown FMU {kind!r}; valid: {', '.join(FMUS)}")
+    bundle, _ = FMUS[kind]
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    name = bundle_name(bundle)
+    with tempfile.TemporaryDirectory(prefix=f"ismpc_fmu_{kind}_") as tmp:
+        staging = Path(tmp)
+        pkg, slave = stage_bundle(bundle, staging)
+        try:
+            fmu = Path(FmuBuilder.build_FMU(slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg]))
+        finally:
+            # the builder imported the staged copy: forget it, the FMU brings its own
+            while str(staging) in sys.path:
+                sys.path.remove(str(staging))
+            for mod in [m for m in sys.modules if m == name or m.startswith(name + ".")
+                        or m == slave.stem]:
+                del sys.modules[mod]
+    fix_fmu(fmu, variable_table(kind))
+    return fmu
+
+
+def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics")) -> list[Path]:
+    """Build the FMUs into out_dir (planner.fmu, mpc.fmu, kinematics.fmu); returns their paths."""
+    return [build_fmu(kind, out_dir) for kind in kinds]
+
+
+def _group_name(name: str) -> str:
+    return re.sub(r"\[\d+\]", "[i]", name)
+
+
+def fmu_variables_markdown(fmu_path: Path) -> str:
+    """A markdown table of the FMU's variables: name, causality, type, unit, description.
+
+    Indexed variables whose descriptions are equal collapse into one row, e.g.
+    plan[0..7].x_m; where descriptions differ (joint names) each keeps its row.
+    """
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu_path))
+    groups: dict[tuple[str, str], list] = {}
+    for v in md.modelVariables:
+        groups.setdefault((_group_name(v.name), v.causality), []).append(v)
+    lines = [f"**{Path(fmu_path).name}** ({md.modelName}): {md.description or ''}", "",
+             "| name | causality | type | unit | description |", "|---|---|---|---|---|"]
+    for (gname, _), members in groups.items():
+        same = len({m.description for m in members}) == 1
+        rows = [members] if same else [[m] for m in members]
+        for row in rows:
+            v = row[0]
+            if len(row) > 1:
+                idx = [int(i) for m in row for i in re.findall(r"\[(\d+)\]", m.name)[:1]]
+                name = gname.replace("[i]", f"[{min(idx)}..{max(idx)}]", 1)
+            else:
+                name = v.name
+            desc = (v.description or "").replace("|", "\\|")
+            lines.append(f"| `{name}` | {v.causality} | {v.type} | {v.unit or ''} | {desc} |")
+    return "\n".join(lines) + "\n"
+
+
+def host_requirements_markdown() -> str:
+    """What a host that is not a Python process needs to load these FMUs (markdown)."""
+    version = sysconfig.get_python_version()
+    libdir = sysconfig.get_config_var("LIBDIR")
+    lib = sysconfig.get_config_var("LDLIBRARY")
+    site = sysconfig.get_paths()["purelib"]
+    packages = sorted({p for ps in RUNTIME_PACKAGES.values() for p in ps})
+    return (
+        "The FMUs are pythonfmu FMUs: their binary (`binaries/linux64/<model>.so`) embeds a "
+        f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
+        "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "
+        f"provide a CPython {version} built as a shared library:\n\n"
+        f"- `LD_PRELOAD={libdir}/{lib}` (the libpython the FMU resolves its `Py*` symbols "
+        "against; without it loading fails with `undefined symbol: PyBool_FromLong`);\n"
+        f"- `PYTHONHOME={sys.base_prefix}` (the prefix of that Python, for its standard library);\n"
+        f"- `PYTHONPATH={site}`: a site-packages holding {', '.join(packages)} "
+        "(per FMU: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in RUNTIME_PACKAGES.items())
+        + "). The ismpc package itself is not needed: each FMU carries its own copy of "
+        "the modules it uses under a unique name (`resources/ismpc_<kind>_<hash>/`), and "
+        "pythonfmu's own module (`resources/pythonfmu/`).\n\n"
+        "One interpreter serves every FMU of the process, so all FMUs of a process use the same "
+        "Python and the same site-packages. Only `linux64` has been tested (pythonfmu also ships "
+        "a `win64` binary). A Python exception inside an FMU never crosses FMI: a failed step "
+        "returns `fmi2Discard` (pythonfmu maps `do_step` returning false to discard) with an "
+        "`logStatusError` message; an invalid parameter fails `fmi2ExitInitializationMode` with "
+        "`fmi2Fatal` (pythonfmu maps every exception to fatal) after an error message that "
+        "names the parameter.\n"
+    )

@@ -1,0 +1,139 @@
+"""The kinematics FMU interface: its variables and the mapping to the kinematic controller core.
+
+Pure data mapping (no FMI calls). Inputs carry the names of the MPC FMU's
+outputs (com_ref_*, next_footstep_*, phase, support_side, phase_time_left_s)
+and of the planner FMU's plan window (plan[i].*), so that the wiring is name to
+name. Joint outputs q[i], qd[i] follow the robot's URDF joint order; the FMU
+has room for the robot with the most joints, and each description names the
+joint of every robot.
+"""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import numpy as np
+
+from ismpc.fmus.fmi_plan_codec import N_PLAN, plan_variables
+from ismpc.fmus.fmi_variables import FmiVar, check_unique
+from ismpc.fmus.kinematics.controller import ControllerOutput, KinematicController, PhaseInfo
+from ismpc.fmus.kinematics.swing import FootPose
+from ismpc.robots import ROBOT_NAMES, load_robot
+
+JOINT_NAMES = {name: load_robot(name).joint_names for name in ROBOT_NAMES}
+N_JOINTS = max(len(j) for j in JOINT_NAMES.values())
+PHASES = ("single", "double", "flight")
+SUPPORTS = ("both", "left", "right", "none")
+_AXES = ("x", "y", "z")
+
+
+def _joint_text(i: int) -> str:
+    return ", ".join(f"{robot} {names[i] if i < len(names) else '(unused)'}"
+                     for robot, names in JOINT_NAMES.items())
+
+
+PARAMETERS = (
+    FmiVar("robot", "String", "parameter", f"robot model: {' or '.join(ROBOT_NAMES)}", start="hrp4"),
+    FmiVar("delta_s", "Real", "parameter", "control period = communication step; <= 0: the robot's "
+           "MPC sampling time", unit="s", start=0.0),
+    FmiVar("swing_height_m", "Real", "parameter", "swing foot apex above the higher ground",
+           unit="m", start=0.08),
+    FmiVar("iterations_per_tick", "Integer", "parameter", "at most this many IK iterations per step",
+           start=4),
+    FmiVar("start_x_m", "Real", "parameter", "start feet midpoint x, world frame", unit="m", start=0.0),
+    FmiVar("start_y_m", "Real", "parameter", "start feet midpoint y, world frame", unit="m", start=0.0),
+    FmiVar("start_yaw_rad", "Real", "parameter", "start heading", unit="rad", start=0.0),
+)
+
+INPUTS = (
+    *(FmiVar(f"com_ref_{a}_m", "Real", "input", f"CoM position reference at t + h, {a}", unit="m",
+             start=0.0) for a in _AXES),
+    *(FmiVar(f"com_ref_v{a}_mps", "Real", "input", f"CoM velocity reference at t + h, {a}",
+             unit="m/s", start=0.0) for a in _AXES),
+    FmiVar("use_next_footstep", "Boolean", "input",
+           "true: the swing foot lands on next_footstep_* (the MPC's adapted footstep); "
+           "false: on the plan's footstep", start=True),
+    FmiVar("next_footstep_index", "Integer", "input",
+           "plan window index of the next footstep (its slope is taken from the plan)", start=1),
+    FmiVar("next_footstep_x_m", "Real", "input", "next footstep (adapted), x", unit="m", start=0.0),
+    FmiVar("next_footstep_y_m", "Real", "input", "next footstep (adapted), y", unit="m", start=0.0),
+    FmiVar("next_footstep_z_m", "Real", "input", "next footstep, z", unit="m", start=0.0),
+    FmiVar("next_footstep_yaw_rad", "Real", "input", "next footstep, yaw", unit="rad", start=0.0),
+    FmiVar("phase", "Integer", "input", "MPC phase (0 single, 1 double, 2 flight): checked only",
+           start=1),
+    FmiVar("support_side", "Integer", "input", "MPC support (0 both, 1 left, 2 right, 3 none): "
+           "checked only", start=0),
+    FmiVar("phase_time_left_s", "Real", "input", "MPC time left in the phase: checked only",
+           unit="s", start=0.0),
+    *plan_variables("input"),
+)
+
+OUTPUTS = (
+    FmiVar("joint_count", "Integer", "output", "number of valid q[i] / qd[i] for the robot"),
+    *(FmiVar(f"q[{i}]", "Real", "output", f"joint position target: {_joint_text(i)}", unit="rad")
+      for i in range(N_JOINTS)),
+    *(FmiVar(f"qd[{i}]", "Real", "output", f"joint velocity feed-forward: {_joint_text(i)}",
+             unit="rad/s") for i in range(N_JOINTS)),
+    *(FmiVar(f"{side}_sole_{a}_m", "Real", "output", f"{side} sole target given to the IK, {a}",
+             unit="m") for side in ("left", "right") for a in _AXES),
+    FmiVar("left_on_ground", "Boolean", "output", "true: the left foot is on the ground"),
+    FmiVar("right_on_ground", "Boolean", "output", "true: the right foot is on the ground"),
+    FmiVar("com_error_m", "Real", "output", "IK CoM task error", unit="m"),
+    FmiVar("foot_error_m", "Real", "output", "largest IK sole position error", unit="m"),
+    FmiVar("rotation_error_rad", "Real", "output", "largest IK sole / torso rotation error", unit="rad"),
+    FmiVar("ik_iterations", "Integer", "output", "IK iterations of the last step"),
+    FmiVar("phase_agrees", "Boolean", "output", "true: the MPC phase inputs match the plan timing"),
+)
+
+VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
+
+
+def make_controller(values: Mapping[str, Any]) -> KinematicController:
+    """The controller of the robot parameter (ConfigError listing the robots)."""
+    spec = load_robot(str(values["robot"]))
+    delta = float(values["delta_s"]) if values["delta_s"] > 0 else None
+    return KinematicController.from_robot(spec, float(values["swing_height_m"]), delta,
+                                          iterations_per_tick=int(values["iterations_per_tick"]))
+
+
+def start_soles(ctrl: KinematicController, values: Mapping[str, Any]) -> tuple[FootPose, FootPose]:
+    """The controller's standing feet moved to the start pose (midpoint, heading)."""
+    yaw, x0, y0 = float(values["start_yaw_rad"]), float(values["start_x_m"]), float(values["start_y_m"])
+    c, s = np.cos(yaw), np.sin(yaw)
+    return tuple(FootPose(x0 + c * f.x_m - s * f.y_m, y0 + s * f.x_m + c * f.y_m, f.z_m,
+                          f.yaw_rad + yaw, f.slope_rad) for f in ctrl.standing_feet())
+
+
+def com_reference(values: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    return (np.array([values[f"com_ref_{a}_m"] for a in _AXES], dtype=float),
+            np.array([values[f"com_ref_v{a}_mps"] for a in _AXES], dtype=float))
+
+
+def next_footstep(values: Mapping[str, Any]) -> FootPose | None:
+    if not values["use_next_footstep"]:
+        return None
+    j = min(max(int(values["next_footstep_index"]), 0), N_PLAN - 1)
+    return FootPose(float(values["next_footstep_x_m"]), float(values["next_footstep_y_m"]),
+                    float(values["next_footstep_z_m"]), float(values["next_footstep_yaw_rad"]),
+                    float(values[f"plan[{j}].slope_rad"]))
+
+
+def phase_info(values: Mapping[str, Any]) -> PhaseInfo:
+    return PhaseInfo(PHASES[int(values["phase"]) % 3], SUPPORTS[int(values["support_side"]) % 4],
+                     float(values["phase_time_left_s"]))
+
+
+def output_values(out: ControllerOutput, robot: str) -> dict[str, Any]:
+    names = JOINT_NAMES[robot]
+    v: dict[str, Any] = {"joint_count": len(names)}
+    for i in range(N_JOINTS):
+        v[f"q[{i}]"] = float(out.joint_positions_rad[names[i]]) if i < len(names) else 0.0
+        v[f"qd[{i}]"] = float(out.joint_velocities_radps[names[i]]) if i < len(names) else 0.0
+    for side, pose in (("left", out.left_sole), ("right", out.right_sole)):
+        v.update({f"{side}_sole_x_m": pose.x_m, f"{side}_sole_y_m": pose.y_m,
+                  f"{side}_sole_z_m": pose.z_m})
+    e = out.errors
+    v.update(left_on_ground=bool(out.left_on_ground), right_on_ground=bool(out.right_on_ground),
+             com_error_m=float(e.com_m), foot_error_m=float(max(e.left_sole_m, e.right_sole_m)),
+             rotation_error_rad=float(e.max_rotation_rad), ik_iterations=int(out.ik_iterations),
+             phase_agrees=bool(out.phase_agrees))
+    return v

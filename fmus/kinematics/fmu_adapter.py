@@ -1,0 +1,81 @@
+"""FMI 2.0 co-simulation slave of the kinematic controller (pythonfmu): a thin adapter.
+
+The initialisation resets the controller standing at start_* and outputs that
+posture. do_step(t, h) computes the joint targets for t + h, the time of the
+MPC's CoM prediction (com_ref_* inputs), from the plan window and the MPC's
+adapted next footstep. The communication step must equal the control period.
+Variables: ismpc.fmus.fmi_kinematics_io. No Python exception crosses FMI: a
+failing step is logged and do_step returns False; an invalid parameter is
+logged and fails the initialisation.
+"""
+from __future__ import annotations
+
+import traceback
+
+from pythonfmu import DefaultExperiment, Fmi2Slave
+from pythonfmu.enums import Fmi2Status
+
+from ismpc.fmus.fmi_kinematics_io import (VARIABLES, com_reference, make_controller, next_footstep,
+                                          output_values, phase_info, start_soles)
+from ismpc.fmus.fmi_plan_codec import decode_plan
+from ismpc.fmus.fmi_variables import initial_values, register_variables
+
+_PLAN_PREFIX = ("plan[", "plan_count")
+
+
+class IsmpcKinematics(Fmi2Slave):
+    """Kinematic controller: swing foot trajectories and whole-body IK (Pinocchio) -> joint targets."""
+
+    author = "ismpc"
+    description = ("Kinematic controller: swing feet toward the adapted footsteps, whole-body IK "
+                   "on CoM, soles and torso; outputs joint position targets q[i]")
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=2.0, step_size=0.01)
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.values = initial_values(VARIABLES)
+        register_variables(self, VARIABLES, self.values)
+        self._ctrl = None
+        self._robot = ""
+        self._start_s = 0.0
+        self._plan = None
+        self._plan_key = None
+
+    def setup_experiment(self, start_time: float, *args) -> None:
+        self._start_s = float(start_time)
+
+    def exit_initialization_mode(self) -> None:
+        try:
+            self._ctrl = make_controller(self.values)
+            self._robot = str(self.values["robot"])
+            left, right = start_soles(self._ctrl, self.values)
+            out = self._ctrl.reset(left, right, t_s=self._start_s)
+        except Exception as exc:  # logged here; pythonfmu then reports the failed call
+            self.log(f"{self.instance_name}: invalid parameters: {exc}", Fmi2Status.error)
+            raise
+        self.values.update(output_values(out, self._robot))
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        try:
+            self._step(current_time, step_size)
+            return True
+        except Exception as exc:
+            self.log(f"{self.instance_name}: kinematics at t = {current_time:.6f} s failed: {exc}\n"
+                     + traceback.format_exc(limit=4), Fmi2Status.error)
+            return False
+
+    def _step(self, current_time: float, step_size: float) -> None:
+        if self._ctrl is None:
+            raise RuntimeError("do_step before the initialisation finished")
+        delta = self._ctrl.delta_s
+        if abs(step_size - delta) > 1e-9 * delta:
+            raise ValueError(f"the communication step {step_size} s must equal the control period "
+                             f"delta_s = {delta} s")
+        v = self.values
+        key = tuple(value for name, value in v.items() if name.startswith(_PLAN_PREFIX))
+        if key != self._plan_key:
+            self._plan, self._plan_key = decode_plan(v), key
+        com_m, com_mps = com_reference(v)
+        t_s = (round(current_time / delta) + 1) * delta
+        out = self._ctrl.step(t_s, com_m, com_mps, self._plan, next_footstep(v), phase_info(v))
+        v.update(output_values(out, self._robot))

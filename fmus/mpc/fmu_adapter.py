@@ -1,0 +1,77 @@
+"""FMI 2.0 co-simulation slave of the IS-MPC (pythonfmu): a thin adapter over IsMpc.
+
+One do_step(t, delta) is one MPC tick at t (the tick count is round(t / delta)); the
+outputs are the tick's results, the CoM ones predicted for t + delta. The
+communication step must equal the MPC sampling time delta_s. Variables: see
+ismpc.fmus.fmi_mpc_io. No Python exception crosses FMI: a failing tick is logged
+and do_step returns False; an invalid parameter is logged and fails the
+initialisation. An infeasible QP applies the MPC's own fallback, reported on the
+fallback_* outputs.
+"""
+from __future__ import annotations
+
+import traceback
+
+from pythonfmu import DefaultExperiment, Fmi2Slave
+from pythonfmu.enums import Fmi2Status
+
+from ismpc.fmus.fmi_mpc_io import (VARIABLES, measured_com, mpc_params, output_values,
+                                   predicted_com, swing_foot_xy)
+from ismpc.fmus.fmi_plan_codec import decode_plan
+from ismpc.fmus.fmi_variables import initial_values, register_variables
+from ismpc.fmus.mpc.controller import IsMpc
+
+_PLAN_PREFIX = ("plan[", "plan_count")
+
+
+class IsmpcMpc(Fmi2Slave):
+    """IS-MPC gait generator (Smaldone et al. 2022): CoM, ZMP, f_z and adapted footsteps."""
+
+    author = "ismpc"
+    description = ("Intrinsically Stable MPC for walking and running (two-stage VH-IP: QP-z on "
+                   "the vertical force, QP-xy on ZMP and footsteps); one tick per step")
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=2.0, step_size=0.01)
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.values = initial_values(VARIABLES)
+        register_variables(self, VARIABLES, self.values)
+        self._mpc: IsMpc | None = None
+        self._com = None
+        self._plan = None
+        self._plan_key = None
+
+    def exit_initialization_mode(self) -> None:
+        try:
+            self._mpc = IsMpc(mpc_params(self.values))
+        except Exception as exc:  # logged here; pythonfmu then reports the failed call
+            self.log(f"{self.instance_name}: invalid parameters: {exc}", Fmi2Status.error)
+            raise
+        self._com = None
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        try:
+            return self._step(current_time, step_size)
+        except Exception as exc:
+            self.log(f"{self.instance_name}: MPC tick at t = {current_time:.6f} s failed: {exc}\n"
+                     + traceback.format_exc(limit=4), Fmi2Status.error)
+            return False
+
+    def _step(self, current_time: float, step_size: float) -> bool:
+        if self._mpc is None:
+            raise RuntimeError("do_step before the initialisation finished")
+        delta = self._mpc.params.delta_s
+        if abs(step_size - delta) > 1e-9 * delta:
+            raise ValueError(f"the communication step {step_size} s must equal the MPC sampling "
+                             f"time delta_s = {delta} s")
+        tick = round(current_time / delta)
+        v = self.values
+        if v["use_measured_state"] or self._com is None:
+            self._com = measured_com(v)
+        key = tuple(value for name, value in v.items() if name.startswith(_PLAN_PREFIX))
+        if key != self._plan_key:
+            self._plan, self._plan_key = decode_plan(v), key
+        out = self._mpc.step(tick * delta, self._com, self._plan, swing_foot_xy(v))
+        self._com = predicted_com(out)
+        v.update(output_values(out, v, self._mpc.state.fallbacks, self._mpc.state.ticks))
+        return True

@@ -1,0 +1,93 @@
+"""FMI 2.0 co-simulation slave of the footstep planner (pythonfmu): a thin adapter.
+
+Velocity mode (footsteps parameter empty): at the start the robot stands at
+start_*; each do_step(t, h) replans from the footsteps on the ground at t (at
+their measured positions when use_measured_feet) with the commands received so
+far, and outputs the plan window from the support at t covering
+[t, t + window_horizon_s + h]. Explicit mode: the listed footsteps are planned
+once and windowed the same way. The window at the start time is output in
+initialisation mode already. Variables: ismpc.fmus.fmi_planner_io. No Python
+exception crosses FMI: a failing step is logged and do_step returns False; an
+invalid parameter is logged and fails the initialisation.
+"""
+from __future__ import annotations
+
+import traceback
+
+from pythonfmu import DefaultExperiment, Fmi2Slave
+from pythonfmu.enums import Fmi2Status
+
+from ismpc.fmus.fmi_planner_io import (VARIABLES, command, landed, output_values, planner_params,
+                                       same_command, start_feet)
+from ismpc.fmus.fmi_terrain_codec import footsteps_from_text, terrain_from_text
+from ismpc.fmus.fmi_variables import initial_values, register_variables
+from ismpc.fmus.planner import CommandSchedule, VelocityPlanner, explicit_plan, support_at, window
+
+
+class IsmpcPlanner(Fmi2Slave):
+    """Velocity-driven footstep planner (paper section 6) over the terrain: the plan window."""
+
+    author = "ismpc"
+    description = ("Footstep planner: step timing from the velocity command, walk/run, ground "
+                   "patches, CoM height under overhangs; outputs the plan window plan[i]")
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=2.0, step_size=0.01)
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.values = initial_values(VARIABLES)
+        register_variables(self, VARIABLES, self.values)
+        self._start_s = 0.0
+        self._planner = None
+        self._explicit = None
+        self._commands = []
+        self._plan = None
+
+    def setup_experiment(self, start_time: float, *args) -> None:
+        self._start_s = float(start_time)
+
+    def enter_initialization_mode(self) -> None:
+        self._initialise()   # outputs readable in initialisation mode (masters that read them there)
+
+    def exit_initialization_mode(self) -> None:
+        self._initialise()   # again: parameters may have been set in initialisation mode
+
+    def _initialise(self) -> None:
+        v = self.values
+        try:
+            params = planner_params(v)
+            terrain = terrain_from_text(str(v["terrain"]))
+            specs = footsteps_from_text(str(v["footsteps"]))
+            self._planner = VelocityPlanner(params, terrain)
+            self._explicit = (explicit_plan(specs, start_feet(v), terrain, params, self._start_s)
+                              if specs else None)
+            self._commands = [command(v, self._start_s)]
+            self._plan = None
+            self._update(self._start_s, 0.0)
+        except Exception as exc:  # logged here; pythonfmu then reports the failed call
+            self.log(f"{self.instance_name}: invalid parameters: {exc}", Fmi2Status.error)
+            raise
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        try:
+            self._update(current_time, step_size)
+            return True
+        except Exception as exc:
+            self.log(f"{self.instance_name}: planning at t = {current_time:.6f} s failed: {exc}\n"
+                     + traceback.format_exc(limit=4), Fmi2Status.error)
+            return False
+
+    def _update(self, t_s: float, step_size: float) -> None:
+        v = self.values
+        horizon_s = float(v["window_horizon_s"]) + step_size
+        if self._explicit is not None:
+            self.values.update(output_values(window(self._explicit, t_s, horizon_s)))
+            return
+        new, last = command(v, t_s), self._commands[-1]
+        if not same_command(new, last):   # a schedule's times increase strictly
+            self._commands[-1:] = [new] if new.t_s <= last.t_s + 1e-12 else [last, new]
+        schedule = CommandSchedule(self._commands)
+        if self._plan is None:
+            self._plan = self._planner.plan_from_standing(t_s, start_feet(v), schedule)
+        else:
+            self._plan = self._planner.plan(t_s, landed(support_at(self._plan, t_s), v), schedule)
+        v.update(output_values(window(self._plan, t_s, horizon_s)))
