@@ -20,7 +20,8 @@ from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.fmi_bundle import Bundle, bundle_name, stage_bundle
 from ismpc.fmus.fmi_model_description import fix_fmu
 
-_COMMON = ("fmus/common", "fmus/fmi_variables.py", "fmus/fmi_plan_codec.py")
+_COMMON = ("fmus/common", "fmus/fmi_variables.py", "fmus/fmi_plan_codec.py",
+           "fmus/fmi_resources.py")
 # kind -> (what the FMU carries, "module:attribute" of its variable table)
 FMUS: dict[str, tuple[Bundle, str]] = {
     "planner": (Bundle("planner", "fmus/planner/fmu_adapter.py",
@@ -123,19 +124,27 @@ def host_requirements_markdown() -> str:
         f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
         "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "
         f"provide a CPython {version} built as a shared library:\n\n"
-        f"- `LD_PRELOAD={libdir}/{lib}` (the libpython the FMU resolves its `Py*` symbols "
-        "against; without it loading fails with `undefined symbol: PyBool_FromLong`);\n"
-        f"- `PYTHONHOME={sys.base_prefix}` (the prefix of that Python, for its standard library);\n"
-        f"- `PYTHONPATH={site}`: a site-packages holding {', '.join(packages)} "
+        f"- `LD_PRELOAD={libdir}/{lib}`: the libpython the FMU resolves its `Py*` symbols "
+        "against (without it `dlopen` fails: `undefined symbol: _Py_NoneStruct`);\n"
+        f"- `PYTHONHOME={sys.base_prefix}`: the prefix of that Python, for its standard library;\n"
+        f"- `PYTHONPATH={site}`: the site-packages holding {', '.join(packages)} "
         "(per FMU: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in RUNTIME_PACKAGES.items())
-        + "). The ismpc package itself is not needed: each FMU carries its own copy of "
-        "the modules it uses under a unique name (`resources/ismpc_<kind>_<hash>/`), and "
+        + "); in a virtual environment, its site-packages.\n\n"
+        "A Python whose libpython sits in `<prefix>/lib` finds its prefix and default "
+        "site-packages without the last two (seen here), but a venv's packages are only found "
+        "through PYTHONPATH. The ismpc package itself is not needed: each FMU carries its own "
+        "copy of the modules it uses under a unique name (`resources/ismpc_<kind>_<hash>/`), and "
         "pythonfmu's own module (`resources/pythonfmu/`).\n\n"
         "One interpreter serves every FMU of the process, so all FMUs of a process use the same "
         "Python and the same site-packages. Only `linux64` has been tested (pythonfmu also ships "
-        "a `win64` binary). A Python exception inside an FMU never crosses FMI: a failed step "
-        "returns `fmi2Discard` (pythonfmu maps `do_step` returning false to discard) with an "
-        "`logStatusError` message; an invalid parameter fails `fmi2ExitInitializationMode` with "
-        "`fmi2Fatal` (pythonfmu maps every exception to fatal) after an error message that "
-        "names the parameter.\n"
+        "a `win64` binary). pythonfmu finalises that interpreter when its library unloads, at "
+        "process exit, and native extensions then crash in their exit handlers (seen: proxsuite "
+        "SIGSEGV, numpy's gfortran runtime SIGABRT) after every FMI call has returned: a C host "
+        "should end with `_exit()` once the instances are freed.\n\n"
+        "No Python exception crosses FMI (pythonfmu 0.7 turns one into `fmi2Fatal` and then "
+        "crashes in `fmi2FreeInstance`): a failed step returns `fmi2Discard` (pythonfmu's status "
+        "for `do_step` returning false) after a `logStatusError` message saying what failed; an "
+        "invalid parameter (an unknown robot, bad terrain text) is logged with `fmi2Error` status "
+        "during `fmi2ExitInitializationMode` (which pythonfmu lets return `fmi2OK`), and every "
+        "`fmi2DoStep` then returns `fmi2Discard` with the same message.\n"
     )

@@ -14,6 +14,7 @@ from ismpc.fmus.fmi_plan_codec import N_PLAN, plan_variables
 from ismpc.fmus.fmi_variables import FmiVar, check_unique
 from ismpc.fmus.mpc.controller import ComState, MpcOutput
 from ismpc.fmus.mpc.params import MpcParams
+from ismpc.robots import load_robot
 
 PHASE_CODES = {"single": 0, "double": 1, "flight": 2}
 SUPPORT_CODES = {"both": 0, "left": 1, "right": 2, "none": 3}
@@ -62,8 +63,8 @@ def _footstep_outputs() -> list[FmiVar]:
         for field, unit, text in (("x_m", "m", "x"), ("y_m", "m", "y"), ("z_m", "m", "z"),
                                   ("yaw_rad", "rad", "yaw")):
             out.append(FmiVar(f"footstep[{i}].{field}", "Real", "output",
-                              f"footstep {i} of the plan window after adaptation, {text} "
-                              f"(the plan's value where the MPC does not move it)", unit=unit))
+                              f"window footstep i after adaptation, {text} (the plan's "
+                              f"value where the MPC does not move it)", unit=unit))
     return out
 
 
@@ -104,8 +105,6 @@ VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
 
 def mpc_params(values: Mapping[str, Any]) -> MpcParams:
     """The robot's MPC parameters (robots/<robot>/robot.yaml) with the FMI overrides applied."""
-    from ismpc.robots import load_robot
-
     overrides: dict[str, Any] = {"footstep_adaptation": bool(values["footstep_adaptation"]),
                                  "solver": str(values["solver"]) or "proxqp"}
     if values["delta_s"] > 0:
@@ -125,6 +124,15 @@ def swing_foot_xy(values: Mapping[str, Any]) -> np.ndarray | None:
     if not values["use_swing_foot"]:
         return None
     return np.array([values["swing_foot_x_m"], values["swing_foot_y_m"]], dtype=float)
+
+
+def initial_outputs(values: Mapping[str, Any]) -> dict[str, Any]:
+    """Outputs before the first tick: the CoM reference is the measured CoM inputs (so that a
+    master reading outputs at initialisation, as a Jacobi one does, gets a sensible CoM)."""
+    v = {f"com_ref_{a}_m": float(values[f"com_{a}_m"]) for a in _AXES}
+    v.update({f"com_ref_v{a}_mps": float(values[f"com_v{a}_mps"]) for a in _AXES})
+    v["com_height_ref_m"] = float(values["com_z_m"])
+    return v
 
 
 def predicted_com(out: MpcOutput) -> ComState:

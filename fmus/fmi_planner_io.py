@@ -16,6 +16,7 @@ from ismpc.fmus.fmi_variables import FmiVar, check_unique
 from ismpc.fmus.planner.commands import VelocityCommand
 from ismpc.fmus.planner.params import PlannerParams, hrp4_planner_params, op3_planner_params
 from ismpc.fmus.planner.stance import StartFeet
+from ismpc.robots import load_robot
 
 WINDOW_MARGIN_S = 0.2   # planner preview beyond the window, covers the communication step
 _FACTORIES = {"hrp4": hrp4_planner_params, "op3": op3_planner_params}
@@ -71,8 +72,6 @@ VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
 
 def planner_params(values: Mapping[str, Any]) -> PlannerParams:
     """The robot's planner defaults (robots/<robot>/robot.yaml) with the FMI overrides applied."""
-    from ismpc.robots import load_robot
-
     spec = load_robot(str(values["robot"]))        # ConfigError listing the robots
     overrides = dict(spec.planner)
     overrides.update({name: float(values[f"planner_{name}"]) for name, _, _ in TUNABLE

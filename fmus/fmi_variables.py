@@ -85,10 +85,12 @@ def units_by_name(variables: Iterable[FmiVar]) -> dict[str, str]:
 def register_variables(slave, variables: Iterable[FmiVar], store: MutableMapping[str, Any]) -> None:
     """Register every variable with a pythonfmu Fmi2Slave; values live in store[name].
 
-    Outputs get no setter (FMI forbids setting them). Value references follow
-    the order of the table, so the table order is the modelDescription order.
+    Setting an output (FMI forbids it) logs a warning and changes nothing: no
+    exception may reach pythonfmu. Value references follow the order of the
+    table, so the table order is the modelDescription order.
     """
     from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
+    from pythonfmu.enums import Fmi2Status
 
     classes = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
     casts = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
@@ -101,8 +103,11 @@ def register_variables(slave, variables: Iterable[FmiVar], store: MutableMapping
         def setter(value, name=v.name, cast=cast):
             store[name] = cast(value)
 
+        def refuse(value, name=v.name):
+            slave.log(f"{name} is an output: setting it to {value!r} is ignored", Fmi2Status.warning)
+
         var = classes[v.type](
             v.name, causality=Fmi2Causality[v.causality],
             variability=Fmi2Variability[v.fmi_variability], description=v.description,
-            getter=getter, setter=None if v.causality == "output" else setter)
+            getter=getter, setter=refuse if v.causality == "output" else setter)
         slave.register_variable(var, nested=False)

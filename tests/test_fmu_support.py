@@ -82,7 +82,7 @@ class FmpySlave:
             v = self.vars[name]
             setter = {"Real": s.setReal, "Integer": s.setInteger, "Boolean": s.setBoolean,
                       "String": s.setString}[v.type]
-            setter([v.valueReference], [value.encode() if v.type == "String" else value])
+            setter([v.valueReference], [value])
 
     def get(self, names: Iterable[str]) -> list:
         s, out = self.slave, []
@@ -90,7 +90,8 @@ class FmpySlave:
             v = self.vars[name]
             getter = {"Real": s.getReal, "Integer": s.getInteger, "Boolean": s.getBoolean,
                       "String": s.getString}[v.type]
-            out.append(getter([v.valueReference])[0])
+            value = getter([v.valueReference])[0]
+            out.append(bool(value) if v.type == "Boolean" else value)
         return out
 
     def step(self, t_s: float, h_s: float) -> None:
@@ -109,7 +110,10 @@ def run_fmpy(fmu: Path, values: Mapping[str, Any], names: list[str], steps: int,
     s.initialise()
     rows = []
     for k in range(steps):
-        s.step(k * h_s, h_s)
+        try:
+            s.step(k * h_s, h_s)
+        except Exception as exc:
+            raise AssertionError(f"step {k} of {fmu}: {s.messages}") from exc
         rows.append(s.get(names))
     s.close()
     return np.array(rows, dtype=float)

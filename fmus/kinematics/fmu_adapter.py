@@ -5,8 +5,9 @@ posture. do_step(t, h) computes the joint targets for t + h, the time of the
 MPC's CoM prediction (com_ref_* inputs), from the plan window and the MPC's
 adapted next footstep. The communication step must equal the control period.
 Variables: ismpc.fmus.fmi_kinematics_io. No Python exception crosses FMI: a
-failing step is logged and do_step returns False; an invalid parameter is
-logged and fails the initialisation.
+failing step is logged and do_step returns False (fmi2Discard); an invalid
+parameter is logged with fmi2Error status at the initialisation, and every step
+then fails with that message.
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ from pythonfmu.enums import Fmi2Status
 from ismpc.fmus.fmi_kinematics_io import (VARIABLES, com_reference, make_controller, next_footstep,
                                           output_values, phase_info, start_soles)
 from ismpc.fmus.fmi_plan_codec import decode_plan
+from ismpc.fmus.fmi_resources import bind_resources
 from ismpc.fmus.fmi_variables import initial_values, register_variables
 
 _PLAN_PREFIX = ("plan[", "plan_count")
@@ -36,6 +38,7 @@ class IsmpcKinematics(Fmi2Slave):
         self.values = initial_values(VARIABLES)
         register_variables(self, VARIABLES, self.values)
         self._ctrl = None
+        self._error = "do_step before the initialisation"
         self._robot = ""
         self._start_s = 0.0
         self._plan = None
@@ -45,15 +48,20 @@ class IsmpcKinematics(Fmi2Slave):
         self._start_s = float(start_time)
 
     def exit_initialization_mode(self) -> None:
+        # never raise here (pythonfmu would report fmi2Fatal, then crash in fmi2FreeInstance):
+        # log the error, and let every step fail with it
+        self._ctrl, self._error = None, ""
         try:
-            self._ctrl = make_controller(self.values)
+            bind_resources(self.resources)
+            ctrl = make_controller(self.values)
             self._robot = str(self.values["robot"])
-            left, right = start_soles(self._ctrl, self.values)
-            out = self._ctrl.reset(left, right, t_s=self._start_s)
-        except Exception as exc:  # logged here; pythonfmu then reports the failed call
-            self.log(f"{self.instance_name}: invalid parameters: {exc}", Fmi2Status.error)
-            raise
-        self.values.update(output_values(out, self._robot))
+            left, right = start_soles(ctrl, self.values)
+            out = ctrl.reset(left, right, t_s=self._start_s)
+            self.values.update(output_values(out, self._robot))
+            self._ctrl = ctrl
+        except Exception as exc:
+            self._error = f"invalid parameters: {exc}"
+            self.log(f"{self.instance_name}: {self._error}", Fmi2Status.error)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         try:
@@ -66,7 +74,7 @@ class IsmpcKinematics(Fmi2Slave):
 
     def _step(self, current_time: float, step_size: float) -> None:
         if self._ctrl is None:
-            raise RuntimeError("do_step before the initialisation finished")
+            raise RuntimeError(self._error)
         delta = self._ctrl.delta_s
         if abs(step_size - delta) > 1e-9 * delta:
             raise ValueError(f"the communication step {step_size} s must equal the control period "

@@ -1,11 +1,13 @@
 """FMI 2.0 co-simulation slave of the IS-MPC (pythonfmu): a thin adapter over IsMpc.
 
 One do_step(t, delta) is one MPC tick at t (the tick count is round(t / delta)); the
-outputs are the tick's results, the CoM ones predicted for t + delta. The
+outputs are the tick's results, the CoM ones predicted for t + delta; before the
+first tick the CoM outputs hold the measured CoM inputs. The
 communication step must equal the MPC sampling time delta_s. Variables: see
 ismpc.fmus.fmi_mpc_io. No Python exception crosses FMI: a failing tick is logged
-and do_step returns False; an invalid parameter is logged and fails the
-initialisation. An infeasible QP applies the MPC's own fallback, reported on the
+and do_step returns False (pythonfmu reports fmi2Discard); an invalid parameter
+is logged with fmi2Error status at the initialisation, and every step then
+fails with that message. An infeasible QP applies the MPC's own fallback, reported on the
 fallback_* outputs.
 """
 from __future__ import annotations
@@ -15,9 +17,10 @@ import traceback
 from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
-from ismpc.fmus.fmi_mpc_io import (VARIABLES, measured_com, mpc_params, output_values,
-                                   predicted_com, swing_foot_xy)
+from ismpc.fmus.fmi_mpc_io import (VARIABLES, initial_outputs, measured_com, mpc_params,
+                                   output_values, predicted_com, swing_foot_xy)
 from ismpc.fmus.fmi_plan_codec import decode_plan
+from ismpc.fmus.fmi_resources import bind_resources
 from ismpc.fmus.fmi_variables import initial_values, register_variables
 from ismpc.fmus.mpc.controller import IsMpc
 
@@ -37,17 +40,25 @@ class IsmpcMpc(Fmi2Slave):
         self.values = initial_values(VARIABLES)
         register_variables(self, VARIABLES, self.values)
         self._mpc: IsMpc | None = None
+        self._error = "do_step before the initialisation"
         self._com = None
         self._plan = None
         self._plan_key = None
 
+    def enter_initialization_mode(self) -> None:
+        self.values.update(initial_outputs(self.values))
+
     def exit_initialization_mode(self) -> None:
+        # an exception here would reach pythonfmu, which reports fmi2Fatal and then crashes in
+        # fmi2FreeInstance: log the error instead, and let every step fail with it
+        self._mpc, self._com, self._error = None, None, ""
+        self.values.update(initial_outputs(self.values))
         try:
+            bind_resources(self.resources)
             self._mpc = IsMpc(mpc_params(self.values))
-        except Exception as exc:  # logged here; pythonfmu then reports the failed call
-            self.log(f"{self.instance_name}: invalid parameters: {exc}", Fmi2Status.error)
-            raise
-        self._com = None
+        except Exception as exc:
+            self._error = f"invalid parameters: {exc}"
+            self.log(f"{self.instance_name}: {self._error}", Fmi2Status.error)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         try:
@@ -59,7 +70,7 @@ class IsmpcMpc(Fmi2Slave):
 
     def _step(self, current_time: float, step_size: float) -> bool:
         if self._mpc is None:
-            raise RuntimeError("do_step before the initialisation finished")
+            raise RuntimeError(self._error)
         delta = self._mpc.params.delta_s
         if abs(step_size - delta) > 1e-9 * delta:
             raise ValueError(f"the communication step {step_size} s must equal the MPC sampling "

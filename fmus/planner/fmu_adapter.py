@@ -7,8 +7,9 @@ far, and outputs the plan window from the support at t covering
 [t, t + window_horizon_s + h]. Explicit mode: the listed footsteps are planned
 once and windowed the same way. The window at the start time is output in
 initialisation mode already. Variables: ismpc.fmus.fmi_planner_io. No Python
-exception crosses FMI: a failing step is logged and do_step returns False; an
-invalid parameter is logged and fails the initialisation.
+exception crosses FMI: a failing step is logged and do_step returns False
+(fmi2Discard); an invalid parameter is logged with fmi2Error status at the
+initialisation, and every step then fails with that message.
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from pythonfmu.enums import Fmi2Status
 from ismpc.fmus.fmi_planner_io import (VARIABLES, command, landed, output_values, planner_params,
                                        same_command, start_feet)
 from ismpc.fmus.fmi_terrain_codec import footsteps_from_text, terrain_from_text
+from ismpc.fmus.fmi_resources import bind_resources
 from ismpc.fmus.fmi_variables import initial_values, register_variables
 from ismpc.fmus.planner import CommandSchedule, VelocityPlanner, explicit_plan, support_at, window
 
@@ -38,6 +40,7 @@ class IsmpcPlanner(Fmi2Slave):
         register_variables(self, VARIABLES, self.values)
         self._start_s = 0.0
         self._planner = None
+        self._error = "do_step before the initialisation"
         self._explicit = None
         self._commands = []
         self._plan = None
@@ -46,26 +49,34 @@ class IsmpcPlanner(Fmi2Slave):
         self._start_s = float(start_time)
 
     def enter_initialization_mode(self) -> None:
-        self._initialise()   # outputs readable in initialisation mode (masters that read them there)
+        # outputs readable in initialisation mode (for masters that read them there); errors
+        # are reported at the exit, parameters may still be set in initialisation mode
+        self._initialise(report=False)
 
     def exit_initialization_mode(self) -> None:
-        self._initialise()   # again: parameters may have been set in initialisation mode
+        self._initialise(report=True)
 
-    def _initialise(self) -> None:
+    def _initialise(self, report: bool) -> None:
+        # never raise here (pythonfmu would report fmi2Fatal, then crash in fmi2FreeInstance):
+        # log the error, and let every step fail with it
         v = self.values
+        self._planner, self._error = None, ""
         try:
+            bind_resources(self.resources)
             params = planner_params(v)
             terrain = terrain_from_text(str(v["terrain"]))
             specs = footsteps_from_text(str(v["footsteps"]))
-            self._planner = VelocityPlanner(params, terrain)
+            planner = VelocityPlanner(params, terrain)
             self._explicit = (explicit_plan(specs, start_feet(v), terrain, params, self._start_s)
                               if specs else None)
             self._commands = [command(v, self._start_s)]
-            self._plan = None
+            self._plan, self._planner = None, planner
             self._update(self._start_s, 0.0)
-        except Exception as exc:  # logged here; pythonfmu then reports the failed call
-            self.log(f"{self.instance_name}: invalid parameters: {exc}", Fmi2Status.error)
-            raise
+        except Exception as exc:
+            self._planner = None
+            self._error = f"invalid parameters: {exc}"
+            if report:
+                self.log(f"{self.instance_name}: {self._error}", Fmi2Status.error)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         try:
@@ -77,6 +88,8 @@ class IsmpcPlanner(Fmi2Slave):
             return False
 
     def _update(self, t_s: float, step_size: float) -> None:
+        if self._planner is None:
+            raise RuntimeError(self._error)
         v = self.values
         horizon_s = float(v["window_horizon_s"]) + step_size
         if self._explicit is not None:

@@ -1,0 +1,94 @@
+"""The built FMUs: valid FMI 2.0 (fmpy validation), complete model descriptions, unique bundles, CLI."""
+from __future__ import annotations
+
+import re
+import zipfile
+from xml.etree.ElementTree import fromstring
+
+import pytest
+from fmpy.validation import validate_fmu
+
+from ismpc.fmus.fmi_kinematics_io import JOINT_NAMES
+from ismpc.fmus.build import FMUS, fmu_variables_markdown, host_requirements_markdown, variable_table
+from test_fmu_support import built_fmus
+
+KINDS = ("planner", "mpc", "kinematics")
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(tmp_path_factory):
+    return built_fmus(tmp_path_factory)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_fmu_passes_fmpy_validation(fmu_dir, kind):
+    assert validate_fmu(str(fmu_dir / f"{kind}.fmu")) == []
+
+
+def _description(fmu):
+    with zipfile.ZipFile(fmu) as zf:
+        return fromstring(zf.read("modelDescription.xml")), zf.namelist()
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_model_description_is_complete(fmu_dir, kind):
+    root, _ = _description(fmu_dir / f"{kind}.fmu")
+    assert root.find("CoSimulation") is not None and root.get("fmiVersion") == "2.0"
+    defined = {u.get("name") for u in root.find("UnitDefinitions")}
+    scalars = list(root.iter("ScalarVariable"))
+    table = {v.name: v for v in variable_table(kind)}
+    assert [s.get("name") for s in scalars] == list(table)      # value references in table order
+    for index, sv in enumerate(scalars, start=1):
+        typ = next(c for c in sv if c.tag in ("Real", "Integer", "Boolean", "String"))
+        assert sv.get("description"), sv.get("name")
+        if typ.tag == "Real":
+            assert typ.get("unit") in defined, sv.get("name")
+        elif sv.get("causality") != "parameter":
+            assert sv.get("variability") == "discrete", sv.get("name")
+    outputs = [str(i) for i, sv in enumerate(scalars, start=1) if sv.get("causality") == "output"]
+    structure = root.find("ModelStructure")
+    assert [u.get("index") for u in structure.find("Outputs")] == outputs
+    assert [u.get("index") for u in structure.find("InitialUnknowns")] == outputs
+
+
+def test_each_fmu_carries_its_modules_under_its_own_name(fmu_dir):
+    packages = {}
+    for kind in KINDS:
+        _, names = _description(fmu_dir / f"{kind}.fmu")
+        with zipfile.ZipFile(fmu_dir / f"{kind}.fmu") as zf:
+            slave = zf.read("resources/slavemodule.txt").decode().strip()
+            pkg = slave.removesuffix("_slave")
+            tops = {n.split("/")[1] for n in names if n.startswith("resources/ismpc")}
+            assert tops == {pkg, slave + ".py"}
+            assert re.fullmatch(rf"ismpc_{kind}_[0-9a-f]{{10}}", pkg)
+            sources = [zf.read(n).decode() for n in names if n.endswith(".py") and "/ismpc_" in n]
+            # no module inside the FMU imports the host's ismpc package
+            assert not any(re.search(r"^\s*(from|import)\s+ismpc[.\s]", s, re.M) for s in sources)
+            assert f"resources/{pkg}/robots/hrp4/hrp4.urdf" in names
+            assert not any(n.endswith("fmu_adapter.py") for n in names)
+        packages[kind] = pkg
+    assert len(set(packages.values())) == 3
+
+
+def test_variables_markdown_collapses_indexed_rows_and_keeps_joint_names(fmu_dir):
+    mpc = fmu_variables_markdown(fmu_dir / "mpc.fmu")
+    assert "| `plan[0..7].x_m` | input | Real | m |" in mpc
+    assert "| `footstep[0..7].yaw_rad` | output | Real | rad |" in mpc
+    assert "| `phase` | output | Integer |  | gait phase at t: 0 single support" in mpc
+    kin = fmu_variables_markdown(fmu_dir / "kinematics.fmu")
+    names = JOINT_NAMES["hrp4"][3], JOINT_NAMES["op3"][3]
+    assert f"| `q[3]` | output | Real | rad | joint position target: hrp4 {names[0]}, op3 {names[1]} |" in kin
+    assert "| `q[23]` | output | Real | rad | joint position target: hrp4 " in kin and "op3 (unused)" in kin
+    assert "q[0..23]" not in kin          # different descriptions: one row per joint
+    text = host_requirements_markdown()
+    assert "LD_PRELOAD=" in text and "libpython3" in text and "PYTHONHOME=" in text
+
+
+def test_cli_build_fmus_prints_the_written_files(tmp_path, capsys):
+    from ismpc.cli.main import main
+
+    assert main(["build-fmus", "--out", str(tmp_path), "--only", "planner"]) == 0
+    printed = capsys.readouterr().out.split()
+    assert printed == [str(tmp_path / "planner.fmu")]
+    assert validate_fmu(printed[0]) == []
+    assert set(FMUS) == set(KINDS)
