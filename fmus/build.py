@@ -62,7 +62,10 @@ def build_fmu(kind: str, out_dir: Path) -> Path:
         staging = Path(tmp)
         pkg, slave = stage_bundle(bundle, staging)
         try:
-            fmu = Path(FmuBuilder.build_FMU(slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg]))
+            fmu = Path(FmuBuilder.build_FMU(
+                slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg],
+                # the MPC and the kinematics step by their sampling time only
+                canHandleVariableCommunicationStepSize=kind == "planner"))
         finally:
             # the builder imported the staged copy: forget it, the FMU brings its own
             while str(staging) in sys.path:

@@ -33,7 +33,10 @@ def _description(fmu):
 @pytest.mark.parametrize("kind", KINDS)
 def test_model_description_is_complete(fmu_dir, kind):
     root, _ = _description(fmu_dir / f"{kind}.fmu")
-    assert root.find("CoSimulation") is not None and root.get("fmiVersion") == "2.0"
+    cs = root.find("CoSimulation")
+    assert root.get("fmiVersion") == "2.0" and cs.get("needsExecutionTool") == "true"
+    # the MPC and the kinematics tick at their sampling time: a fixed communication step
+    assert cs.get("canHandleVariableCommunicationStepSize") == ("true" if kind == "planner" else "false")
     defined = {u.get("name") for u in root.find("UnitDefinitions")}
     scalars = list(root.iter("ScalarVariable"))
     table = {v.name: v for v in variable_table(kind)}
