@@ -1,13 +1,13 @@
 """FMI 2.0 co-simulation slave of the IS-MPC (pythonfmu): a thin adapter over IsMpc.
 
-One do_step(t, delta) is one MPC tick at t (the tick count is round(t / delta)); the
-outputs are the tick's results, the CoM ones predicted for t + delta; before the
-first tick the CoM outputs hold the measured CoM inputs. The
-communication step must equal the MPC sampling time delta_s. Variables: see
-ismpc.fmus.fmi_mpc_io. No Python exception crosses FMI: a failing tick is logged
-and do_step returns False (pythonfmu reports fmi2Discard); an invalid parameter
-is logged with fmi2Error status at the initialisation, and every step then
-fails with that message. An infeasible QP applies the MPC's own fallback, reported on the
+One do_step(t, delta) is one MPC tick at t (tick count round(t / delta)); the
+outputs are that tick's results, the CoM ones predicted for t + delta. Before
+the first tick the CoM outputs hold the measured CoM inputs. The communication
+step must equal the MPC sampling time delta_s. Variables: ismpc.fmus.fmi_mpc_io.
+No Python exception crosses FMI: a failing tick is logged and do_step returns
+False (pythonfmu reports fmi2Discard); an invalid parameter is logged with
+fmi2Error status at the initialisation, and every step then fails with that
+message. An infeasible QP applies the MPC's own fallback, reported on the
 fallback_* outputs.
 """
 from __future__ import annotations
