@@ -87,8 +87,16 @@ class ProxQpWorkspace:
             # the first equilibration is kept: recomputing it each tick costs 3x the solve
             qp.update(p.H, p.g, A, b, *rows, update_preconditioner=False)
             qp.solve()
-        ms = (time.perf_counter() - t0) * 1e3
         status = str(qp.results.info.status).split(".")[-1]
+        if status != "PROXQP_SOLVED":
+            # a warm start or an equilibration from a different problem can stall: retry cold
+            qp.settings.initial_guess = proxqp.InitialGuess.NO_INITIAL_GUESS
+            qp.init(p.H, p.g, A, b, *rows)
+            qp.solve()
+            if self._warm:
+                qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            status = str(qp.results.info.status).split(".")[-1]
+        ms = (time.perf_counter() - t0) * 1e3
         found = status == "PROXQP_SOLVED"
         x = np.array(qp.results.x) if found else None
         if found and not np.all(np.isfinite(x)):
