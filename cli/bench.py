@@ -2,6 +2,9 @@
 
 Prints a table per section; with --json prints {"machine": {...}, "mpc": [rows],
 "cosim": [rows]} on stdout (progress goes to stderr unless --json or --quiet).
+median_ms / p95_ms are wall-clock times per tick (time.perf_counter), so on a busy
+machine they include preemption; cpu_median_ms is process CPU time. The BLAS is
+limited to one thread while measuring (ismpc.orchestrator.bench_machine).
 """
 from __future__ import annotations
 

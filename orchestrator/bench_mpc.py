@@ -47,7 +47,7 @@ class MpcLoop:
     core_tick_ms: np.ndarray  # MpcOutput.tick_ms (the MPC's own clock, inside step)
     com_m: np.ndarray         # (N, 3) CoM after each tick
     phase: list[str]
-    fallbacks: int
+    fallbacks: int            # QP-xy fallbacks over every tick of the run
 
 
 def run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:

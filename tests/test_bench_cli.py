@@ -75,11 +75,11 @@ def test_the_table_has_every_column(capsys):
                  "--sections", "mpc", "-q"])
     out = capsys.readouterr().out
     assert code == 0
-    header = out.splitlines()[3]
+    header = out.splitlines()[4]
     for column in ("robot", "solver", "ticks", "median_ms", "p95_ms", "qp_z_med", "qp_xy_med",
                    "fallbacks", "med/delta", "max_com_diff_m vs proxqp"):
         assert column in header
-    row = out.splitlines()[5].split()
+    row = out.splitlines()[6].split()
     assert row[:3] == ["op3", "proxqp", "5"]
     assert out.startswith("machine: ") and "BLAS threads" in out.splitlines()[0]
 

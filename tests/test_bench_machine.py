@@ -12,6 +12,8 @@ from ismpc.orchestrator.bench_machine import blas_thread_counts, cpu_model, sing
 
 
 def test_single_blas_thread_limits_and_restores_without_touching_the_environment():
+    import scipy.linalg  # noqa: F401  (its own OpenBLAS, loaded by the context otherwise)
+
     before_env = dict(os.environ)
     before = blas_thread_counts()
     if not before:
@@ -47,3 +49,21 @@ def test_format_table_aligns_and_marks_missing_values():
     assert lines[0].split() == ["A", "B", "C"]
     assert lines[2].split() == ["x", "1.23", "-"] and lines[3].split() == ["long", "-", "-"]
     assert len({len(line) for line in lines}) == 1
+
+
+def test_a_registered_row_function_joins_its_section(monkeypatch):
+    from ismpc.orchestrator import bench
+
+    seen = []
+
+    def walking_rtf(opts):
+        seen.append(opts)
+        return [{"robot": r, "kind": "walking_rtf", "real_time_factor": 0.5} for r in opts.robots]
+
+    monkeypatch.setitem(bench.SECTIONS, "cosim", [])
+    bench.register_rows("cosim", walking_rtf)
+    opts = bench.BenchOptions(robots=("op3",), ticks=3)
+    report = bench.bench_report(opts, sections=("cosim",))
+    assert set(report) == {"machine", "cosim"} and seen == [opts]
+    assert report["cosim"] == [{"robot": "op3", "kind": "walking_rtf", "real_time_factor": 0.5}]
+    assert "walking_rtf" in bench.format_report(report)
