@@ -55,3 +55,103 @@ def run_flat(n_steps=30, step_m=0.3):
     steps = [(0.15, 0.5, 0.2, "walk", 0.70)] + [(step_m, 0.3, 0.15, "run", 0.70)] * n_steps
     steps[-1] = (step_m, 0.3, 0.15, "walk", 0.70)
     return build_plan(steps, foot_y_m=0.09, h0_m=0.70)
+
+
+def stairs_walk(step_h_m=0.1, n_up=3, n_flat=2, step_dx_m=0.25):
+    """Walking up n_up stairs of step_h_m, n_flat steps on top, then down again (0.25 m treads)."""
+    edges_up = [0.125 + step_dx_m * i for i in range(n_up)]
+    top_end = edges_up[-1] + step_dx_m * (n_flat + 1)
+
+    def z_of(x):
+        up = sum(step_h_m for e in edges_up if x > e)
+        down = sum(step_h_m for i in range(n_up) if x > top_end + step_dx_m * i)
+        return up - down
+
+    n_steps = 2 * n_up + n_flat + 6
+    steps = [(step_dx_m, 0.6, 0.3, "walk", 0.70)] * n_steps
+    return build_plan(steps, foot_y_m=0.09, z_of=z_of, h0_m=0.70), z_of
+
+
+def run_ramps(slope_deg=8.0, step_m=0.3):
+    """Running over a ramp rising by slope_deg then one falling by slope_deg (paper 9.1)."""
+    t = math.tan(math.radians(slope_deg))
+    up0, up1, down1 = 1.5, 2.7, 3.9   # rise on [1.5, 2.7], flat top, fall on [2.7, 3.9]
+
+    def z_of(x):
+        if x < up0:
+            return 0.0
+        if x < up1:
+            return (x - up0) * t
+        if x < down1:
+            return (up1 - up0) * t - (x - up1) * t
+        return 0.0
+
+    def slope_of(x):
+        if up0 <= x < up1:
+            return math.radians(slope_deg)
+        if up1 <= x < down1:
+            return -math.radians(slope_deg)
+        return 0.0
+
+    steps = [(0.15, 0.5, 0.2, "walk", 0.70)] + [(step_m, 0.3, 0.15, "run", 0.70)] * 24
+    steps[-1] = (step_m, 0.3, 0.15, "walk", 0.70)
+    return build_plan(steps, foot_y_m=0.09, z_of=z_of, slope_of=slope_of, h0_m=0.70), z_of
+
+
+def turning_walk(yaw_rate_radps=0.3, n_steps=20):
+    steps = [(0.15, 0.5, 0.2, "walk", 0.70)] * n_steps
+    return build_plan(steps, foot_y_m=0.09, h0_m=0.70, yaw_rate_radps=yaw_rate_radps)
+
+
+def closed_loop(plan, params, duration_s, pushes=(), noise=None, seed=0, diverged_m=1.0):
+    """The paper's loop: the MPC drives the VH-IP plant; returns per-tick outputs and plant states.
+
+    pushes: (t_s, force_N (3,), duration_s) applied as velocity impulses; noise: (pos_std_m,
+    vel_std_mps) added to the plant state before each tick. The loop stops early when the CoM
+    is more than diverged_m from the footstep under it (a fall of the point mass).
+    """
+    import numpy as np
+
+    from ismpc.fmus.mpc import IsMpc, VhipPlant
+
+    mpc = IsMpc(params)
+    z0 = plan.footsteps[0].z_m + plan.footsteps[0].com_height_m
+    plant = VhipPlant(np.array([plan.footsteps[0].x_m, plan.footsteps[0].y_m, z0]), np.zeros(3),
+                      params.mass_kg)
+    rng = np.random.default_rng(seed)
+    outs, states = [], []
+    for k in range(int(round(duration_s / params.delta_s))):
+        t = k * params.delta_s
+        for t_p, f, d in pushes:
+            if abs(t - t_p) < params.delta_s / 2:
+                plant.push(np.asarray(f, float), d)
+        if noise is not None:
+            plant.perturb(rng, *noise)
+        states.append(plant.state())
+        out = mpc.step(t, states[-1], plan)
+        outs.append(out)
+        plant.apply(out)
+        support = out.footsteps_m[0, :2]
+        if np.linalg.norm(plant.position_m[:2] - support) > diverged_m:
+            break
+    return outs, states, mpc
+
+
+def moving_region_violation_m(out, plan, params):
+    """How far the applied ZMP is outside the moving constraint region (13); 0 inside. NaN in flight."""
+    import numpy as np
+
+    from ismpc.fmus.mpc.timeline import FLIGHT, sample_plan
+
+    tl = sample_plan(plan, out.t_s, params.delta_s, 0)
+    if tl.phase[0] == FLIGHT:
+        return float("nan")
+    j = tl.first_index + int(tl.step[0])
+    rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
+    s = float(tl.slide[0])
+    mc = (1 - s) * rows[j][:2] + s * rows[j + 1][:2]
+    yaw = float(tl.yaw_rad[0])
+    rot = np.array([[np.cos(yaw), np.sin(yaw)], [-np.sin(yaw), np.cos(yaw)]])
+    local = rot @ (out.zmp_m[:2] - mc)
+    half = np.array([params.zmp_box_x_m, params.zmp_box_y_m]) / 2
+    return float(np.max(np.maximum(np.abs(local) - half, 0.0)))

@@ -59,6 +59,9 @@ class MpcState:
     zmp_prev_xy: np.ndarray | None = None
     last_xy_solution: np.ndarray | None = None
     fallbacks: int = 0
+    # last adapted position of each footstep the QP could move, by start_s: once a footstep
+    # touches the ground this is where it stands
+    adapted_xy: dict[float, tuple[float, float]] = field(default_factory=dict)
     ticks: int = 0
     tick_ms: list[float] = field(default_factory=list)
 
@@ -100,7 +103,7 @@ class IsMpc:
         # stage 2: QP-xy with lambda from QP-z
         h_end = vpred.z_m[C] - tl.z_mc_m[C]
         hp = build_qp_xy(p, tl, vpred.lambda_1ps2, h_end, [pos[0], vel[0]],
-                         [pos[1], vel[1]], t_s, st.zmp_prev_xy, swing_foot_xy)
+                         [pos[1], vel[1]], t_s, st.zmp_prev_xy, swing_foot_xy, st.adapted_xy)
         x_sol, xy_status, xy_ms, fallback = self._solve_xy(hp)
 
         # first inputs and the exact one-interval prediction
@@ -125,6 +128,11 @@ class IsMpc:
         used = fv.var_slot >= 0
         fxy[used, 0] = x_sol[C + fv.var_slot[used]]
         fxy[used, 1] = x_sol[n1 + C + fv.var_slot[used]]
+        for n_j in np.nonzero(used)[0]:
+            st.adapted_xy[steps[fv.indices[n_j]].start_s] = (float(fxy[n_j, 0]), float(fxy[n_j, 1]))
+        if len(st.adapted_xy) > 64:   # forget footsteps long behind
+            for key in [k for k in st.adapted_xy if k < t_s - 10.0]:
+                del st.adapted_xy[key]
         feet = np.column_stack([fxy, [steps[j].z_m for j in fv.indices],
                                 [steps[j].yaw_rad for j in fv.indices]])
         zmp_pred = np.column_stack([x_sol[:C], x_sol[n1:n1 + C]])
@@ -156,37 +164,34 @@ class IsMpc:
         )
 
     def _solve_xy(self, hp) -> tuple[np.ndarray, str, float, str]:
-        """Solve QP-xy (split when uncoupled); fall back to a relaxed stability constraint, then
-        to the previous solution shifted by one sample."""
-        p = self.params
-        for fallback, relax in (("", False), ("relaxed_stability", True)):
-            x, status, ms = self._solve_once(hp, relax)
-            if x is not None:
-                if fallback:
-                    self.state.fallbacks += 1
-                return x, status, ms, fallback
+        """Solve QP-xy (QP-x and QP-y when uncoupled). An infeasible or failed problem falls back
+        to a relaxed stability constraint (a heavily weighted cost term instead of an
+        equality), then to the previous solution shifted by one sample."""
+        problems = [hp.problem] if hp.coupled else list(hp.axes)
+        names = ["xy"] if hp.coupled else ["x", "y"]
+        parts, statuses, total_ms, used = [], [], 0.0, []
+        for name, prob in zip(names, problems):
+            sol = self._xy_backends[name].solve(prob)
+            total_ms += sol.solve_ms
+            if not sol.found:
+                sol_r = self._xy_backends[name].solve(relax_stability(prob))
+                total_ms += sol_r.solve_ms
+                if sol_r.found:
+                    used.append("relaxed_stability")
+                    sol = sol_r
+            statuses.append(f"{name}:{sol.status}" if not sol.found else sol.status)
+            parts.append(sol.x)
+        status = statuses[0] if len(set(statuses)) == 1 else " ".join(statuses)
+        if all(x is not None for x in parts):
+            if used:
+                self.state.fallbacks += 1
+            return np.concatenate(parts), status, total_ms, "relaxed_stability" if used else ""
         self.state.fallbacks += 1
         prev = self.state.last_xy_solution
-        C = p.C
+        C = self.params.C
         if prev is None:   # nothing to shift: the unconstrained minimiser of the cost
-            probs = [hp.problem] if hp.coupled else list(hp.axes)
-            prev = np.concatenate([np.linalg.lstsq(q.H, -q.g, rcond=None)[0] for q in probs])
+            prev = np.concatenate([np.linalg.lstsq(q.H, -q.g, rcond=None)[0] for q in problems])
         x = prev.copy()
-        for off in (0, C + p.max_footsteps):
+        for off in (0, C + self.params.max_footsteps):
             x[off:off + C - 1] = prev[off + 1:off + C]
-        return x, status, ms, "shifted_previous"
-
-    def _solve_once(self, hp, relax: bool) -> tuple[np.ndarray | None, str, float]:
-        p = self.params
-        if hp.coupled:
-            prob = relax_stability(hp.problem) if relax else hp.problem
-            sol: Solution = self._xy_backends["xy"].solve(prob)
-            return sol.x, sol.status, sol.solve_ms
-        px, py = hp.axes
-        if relax:
-            px, py = relax_stability(px), relax_stability(py)
-        sx = self._xy_backends["x"].solve(px)
-        sy = self._xy_backends["y"].solve(py)
-        if not (sx.found and sy.found):
-            return None, f"x:{sx.status} y:{sy.status}", sx.solve_ms + sy.solve_ms
-        return np.concatenate([sx.x, sy.x]), sx.status, sx.solve_ms + sy.solve_ms
+        return x, status, total_ms, "shifted_previous"

@@ -31,7 +31,10 @@ class FootstepVars:
     next_index: int           # first footstep that has not touched the ground
 
 
-def footstep_vars(tl: Timeline, t_k_s: float, max_footsteps: int) -> FootstepVars:
+def footstep_vars(tl: Timeline, t_k_s: float, max_footsteps: int,
+                  landed_xy: dict[float, tuple[float, float]] | None = None) -> FootstepVars:
+    """landed_xy: adapted positions of footsteps already on the ground, keyed by their start_s;
+    they replace the plan's candidates (the feet are where they landed, not where planned)."""
     steps = tl.footsteps
     j_lo, j_hi = int(tl.step[0]), int(tl.step[-1]) + 1
     idx = np.arange(j_lo, j_hi + 1)
@@ -46,6 +49,10 @@ def footstep_vars(tl: Timeline, t_k_s: float, max_footsteps: int) -> FootstepVar
             slot[n] = count
             count += 1
     xy = np.array([[steps[j].x_m, steps[j].y_m] for j in idx])
+    if landed_xy:
+        for n, j in enumerate(idx):
+            if slot[n] < 0 and steps[j].start_s in landed_xy:
+                xy[n] = landed_xy[steps[j].start_s]
     return FootstepVars(indices=idx, var_slot=slot, xy_m=xy, next_index=nxt)
 
 
@@ -65,7 +72,8 @@ def _rot_rows(yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_m: float,
                 x0: np.ndarray, y0: np.ndarray, t_k_s: float,
                 prev_zmp_xy: np.ndarray | None = None,
-                swing_foot_xy: np.ndarray | None = None) -> HorizontalProblem:
+                swing_foot_xy: np.ndarray | None = None,
+                landed_xy: dict[float, tuple[float, float]] | None = None) -> HorizontalProblem:
     """Build the horizontal QP. x0, y0: (position, velocity) of the CoM at t_k.
 
     Variable layout: [x_z (C), x_f (F), y_z (C), y_f (F)]: the cost never couples the axes,
@@ -73,7 +81,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     """
     C, P, F, d = params.C, params.P, params.max_footsteps, params.delta_s
     g = params.gravity_mps2
-    fv = footstep_vars(tl, t_k_s, F)
+    fv = footstep_vars(tl, t_k_s, F, landed_xy)
     steps = tl.footsteps
     nJ = len(fv.indices)
     n1 = C + F
@@ -222,7 +230,7 @@ def _liftoff_s(steps, j: int) -> float:
     return steps[j - 1].start_s
 
 
-def relax_stability(p: Problem, weight: float = 1e6) -> Problem:
+def relax_stability(p: Problem, weight: float = 1e4) -> Problem:
     """Fallback: the stability equality becomes a heavily weighted cost term."""
     H = p.H + 2.0 * weight * p.A.T @ p.A
     g = p.g - 2.0 * weight * p.A.T @ p.b

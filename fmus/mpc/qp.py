@@ -72,29 +72,17 @@ class ProxQpWorkspace:
         b = p.b if p.A.shape[0] else None
         rows = (None, None, None, p.l, p.u) if self._box else (p.C, p.l, p.u)
         if qp is None:
-            qp = proxqp.dense.QP(p.n, key[1], 0, True) if self._box else proxqp.dense.QP(*key)
-            qp.settings.eps_abs = self._eps_abs
-            qp.settings.eps_rel = 0.0
-            qp.settings.max_iter = self._max_iter
-            qp.settings.verbose = False
-            qp.init(p.H, p.g, A, b, *rows)
-            qp.solve()
-            # warm starts only once a previous result exists (proxsuite crashes otherwise)
-            if self._warm:
-                qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-            self._qps[key] = qp
+            qp = self._new_qp(p, key, A, b, rows)
         else:
             # the first equilibration is kept: recomputing it each tick costs 3x the solve
             qp.update(p.H, p.g, A, b, *rows, update_preconditioner=False)
             qp.solve()
         status = str(qp.results.info.status).split(".")[-1]
         if status != "PROXQP_SOLVED":
-            # a warm start or an equilibration from a different problem can stall: retry cold
-            qp.settings.initial_guess = proxqp.InitialGuess.NO_INITIAL_GUESS
-            qp.init(p.H, p.g, A, b, *rows)
-            qp.solve()
-            if self._warm:
-                qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            # a warm start or an equilibration from a different problem can stall: retry
+            # with a fresh workspace
+            del self._qps[key]
+            qp = self._new_qp(p, key, A, b, rows)
             status = str(qp.results.info.status).split(".")[-1]
         ms = (time.perf_counter() - t0) * 1e3
         found = status == "PROXQP_SOLVED"
@@ -102,6 +90,21 @@ class ProxQpWorkspace:
         if found and not np.all(np.isfinite(x)):
             found, x = False, None
         return Solution(x=x, found=found, status=status, solve_ms=ms)
+
+    def _new_qp(self, p: Problem, key, A, b, rows):
+        proxqp = self._proxqp
+        qp = proxqp.dense.QP(p.n, key[1], 0, True) if self._box else proxqp.dense.QP(*key)
+        qp.settings.eps_abs = self._eps_abs
+        qp.settings.eps_rel = 0.0
+        qp.settings.max_iter = self._max_iter
+        qp.settings.verbose = False
+        qp.init(p.H, p.g, A, b, *rows)
+        qp.solve()
+        # warm starts only once a previous result exists (proxsuite crashes otherwise)
+        if self._warm:
+            qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        self._qps[key] = qp
+        return qp
 
 
 class QpsolversBackend:
