@@ -1,0 +1,62 @@
+"""Resolved run configuration: robot defaults, then the scenario file, then `--set` overrides."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..fmus.common.errors import ConfigError
+from ..fmus.mpc.params import MpcParams
+from ..fmus.planner import PlannerParams, hrp4_planner_params, op3_planner_params
+from ..robots import RobotSpec, load_robot
+from .scenario_types import Scenario
+
+_PLANNER_DEFAULTS = {"hrp4": hrp4_planner_params, "op3": op3_planner_params}
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    """PyBullet plant settings (scenario key `plant`)."""
+
+    physics_rate_hz: float = 1000.0
+    friction: float = 1.0
+    gui: bool = False
+    solver_iterations: int = 20
+    com_filter_gain: float = 0.0   # MPC state = prediction + gain (measured - prediction), per tick
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    scenario: Scenario
+    robot: RobotSpec
+    mpc: MpcParams
+    planner: PlannerParams
+    plant: PlantConfig
+    swing_height_m: float
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def resolve(scenario: Scenario, gui: bool | None = None) -> RunConfig:
+    robot = load_robot(scenario.robot)
+    mpc = robot.mpc_params().with_overrides(dict(scenario.mpc))
+    planner_over = dict(robot.planner)
+    planner_over.update({k: v for k, v in scenario.planner.items() if k != "swing_height_m"})
+    if scenario.com_height_m is not None:
+        planner_over["com_height_m"] = scenario.com_height_m
+    planner_over["foot_length_m"] = robot.foot_length_m
+    planner_over["foot_width_m"] = robot.foot_width_m
+    planner_over.setdefault("time_quantum_s", mpc.delta_s)
+    # the plan is extended at each touchdown: it must reach one step past the MPC's preview
+    planner_over.setdefault("preview_horizon_s", mpc.preview_horizon_s + 1.5)
+    planner = _PLANNER_DEFAULTS[scenario.robot]().with_overrides(planner_over)
+    # the kinematic box of eq. (15) is centred on the planner's lateral foot distance
+    mpc = mpc.with_overrides({"lateral_displacement_m": planner.foot_distance_m}) \
+        if "lateral_displacement_m" not in scenario.mpc else mpc
+    plant_over = dict(scenario.plant)
+    if gui is not None:
+        plant_over["gui"] = gui
+    try:
+        plant = PlantConfig(**plant_over)
+    except TypeError as exc:
+        raise ConfigError(f"plant: {exc}") from exc
+    swing = float(scenario.planner.get("swing_height_m", 0.06 if scenario.robot == "hrp4" else 0.03))
+    return RunConfig(scenario, robot, mpc, planner, plant, swing)

@@ -1,0 +1,129 @@
+"""The two plants behind one small interface: the point-mass VH-IP model and PyBullet.
+
+A plant takes the chain's outputs for one communication step and reports a PlantState.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..fmus.kinematics.controller import KinematicController, PhaseInfo
+from ..fmus.mpc import MpcOutput, VhipPlant
+from .config import RunConfig
+
+
+@dataclass(frozen=True)
+class PlantState:
+    t_s: float
+    com_position_m: np.ndarray
+    com_velocity_mps: np.ndarray
+    fallen: bool = False
+    fall_reason: str = ""
+    overhang_contact: bool = False
+    left_force_N: float = float("nan")
+    right_force_N: float = float("nan")
+    zmp_m: np.ndarray | None = None
+    base_position_m: np.ndarray | None = None
+    base_orientation_quat_xyzw: np.ndarray | None = None
+    joint_positions_rad: dict | None = None
+
+
+class ModelPlant:
+    """The MPC's own point-mass model; pushes are velocity impulses. A CoM more than 1 m away
+    from its support footstep counts as a fall."""
+
+    kind = "model"
+
+    def __init__(self, cfg: RunConfig, plan) -> None:
+        f0 = plan.footsteps[0]
+        self.cfg = cfg
+        self.vhip = VhipPlant(np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]), np.zeros(3),
+                              cfg.mpc.mass_kg)
+        self.t_s = 0.0
+        self._fall = ""
+        self.joint_targets = None
+
+    def state(self) -> PlantState:
+        return PlantState(self.t_s, self.vhip.position_m.copy(), self.vhip.velocity_mps.copy(),
+                          bool(self._fall), self._fall)
+
+    def push(self, force_N, duration_s: float) -> None:
+        self.vhip.push(np.asarray(force_N, float), duration_s)
+
+    def step(self, out: MpcOutput, chain) -> None:
+        self.vhip.apply(out)
+        self.t_s = round(self.t_s + self.cfg.mpc.delta_s, 9)
+        support = out.footsteps_m[0, :2]
+        if not self._fall and np.linalg.norm(self.vhip.position_m[:2] - support) > 1.0:
+            self._fall = f"CoM more than 1 m from the support footstep at t = {self.t_s:.3f} s"
+
+    def close(self) -> None:
+        pass
+
+
+class PybulletPhysicsPlant:
+    """PyBullet HRP-4 / OP3 with the kinematic controller turning the MPC's CoM and footsteps
+    into joint position targets."""
+
+    kind = "pybullet"
+
+    def __init__(self, cfg: RunConfig, plan) -> None:
+        from .plant.plant import PybulletPlant
+
+        self.cfg = cfg
+        robot = cfg.robot
+        self.kin = KinematicController.from_robot(robot, cfg.swing_height_m, cfg.mpc.delta_s)
+        f0 = plan.footsteps[0]
+        feet = [f for f in plan.footsteps[1:3]]
+        from ..fmus.kinematics.swing import FootPose
+
+        poses = {f.side: FootPose(f.x_m, f.y_m, f.z_m, f.yaw_rad, f.slope_rad) for f in feet}
+        if "left" not in poses or "right" not in poses:   # first support and its neighbour
+            half = cfg.planner.foot_distance_m / 2
+            poses = {"left": FootPose(f0.x_m, f0.y_m + half, f0.z_m), "right": FootPose(f0.x_m, f0.y_m - half, f0.z_m)}
+        start = self.kin.reset(left_sole=poses["left"], right_sole=poses["right"],
+                               com_position_m=np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]))
+        posture = dict(start.joint_positions_rad)
+        spec = replace(robot, initial_posture_rad=posture)
+        p = cfg.plant
+        self.sim = PybulletPlant(spec, cfg.scenario.terrain, physics_rate_hz=p.physics_rate_hz,
+                                 gui=p.gui, friction=p.friction, solver_iterations=p.solver_iterations,
+                                 start_x_m=f0.x_m, start_y_m=f0.y_m)
+        self.joint_targets = posture
+        self.kin_out = start
+        self._last = self.sim.measure()
+        self.t_s = 0.0
+
+    def state(self) -> PlantState:
+        m = self._last
+        return PlantState(m.t_s, np.array(m.com_position_m), np.array(m.com_velocity_mps), m.fallen,
+                          m.fall_reason, m.overhang_contact, m.left_force_N, m.right_force_N,
+                          np.array(m.zmp_m), np.array(m.base_position_m),
+                          np.array(m.base_orientation_quat_xyzw), dict(m.joint_positions_rad))
+
+    def push(self, force_N, duration_s: float) -> None:
+        self.sim.apply_push(np.asarray(force_N, float), duration_s)
+
+    def step(self, out: MpcOutput, chain) -> None:
+        nxt = None
+        rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
+        if out.next_footstep_index in rows:
+            r = rows[out.next_footstep_index]
+            slope = chain.plan.footsteps[out.next_footstep_index].slope_rad
+            nxt = (r[0], r[1], r[2], r[3], slope)
+        t_next = round(out.t_s + self.cfg.mpc.delta_s, 9)
+        side = out.support_side if out.support_side in ("left", "right", "both") else "both"
+        self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan, nxt,
+                                     PhaseInfo(out.phase, side, out.phase_time_left_s))
+        self.joint_targets = self.kin_out.joint_positions_rad
+        self.sim.step(self.cfg.mpc.delta_s, self.joint_targets)
+        self._last = self.sim.measure()
+        self.t_s = t_next
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+def make_plant(kind: str, cfg: RunConfig, plan):
+    return {"model": ModelPlant, "pybullet": PybulletPhysicsPlant}[kind](cfg, plan)

@@ -1,0 +1,175 @@
+"""One scenario run: controllers against a plant, logged to MCAP, judged by the criteria.
+
+Every run leaves runs/<name>/summary.json and a valid runs/<name>/log.mcap, also when it fails
+or is interrupted (SIGINT/SIGTERM): the summary then says why.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..fmus.common.errors import IsmpcError
+from ..fmus.mpc import ComState
+from .chain import InProcessChain
+from .config import resolve
+from .criteria import RunRecord, evaluate_criteria, record_metrics
+from .log import McapLog
+from .log_topics import footstep_payload
+from .plants import make_plant
+from .scenario_types import Scenario
+from .summary import build_summary, write_summary
+
+
+@dataclass
+class RunResult:
+    summary: dict
+    run_dir: Path
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.summary["passed"])
+
+
+def _vec(a) -> list:
+    return [None if not np.isfinite(v) else float(v) for v in np.asarray(a, dtype=float).ravel()]
+
+
+def _mpc_payload(out, tick_ms: float) -> dict:
+    nxt = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}.get(out.next_footstep_index)
+    return {
+        "com_position_m": _vec(out.com_position_m), "com_velocity_mps": _vec(out.com_velocity_mps),
+        "com_acceleration_mps2": _vec(out.com_acceleration_mps2), "zmp_m": _vec(out.zmp_m),
+        "f_z_N": out.f_z_N, "lambda_1ps2": out.lambda_1ps2, "com_height_ref_m": out.com_height_ref_m,
+        "phase": out.phase, "support_side": out.support_side, "phase_time_left_s": out.phase_time_left_s,
+        "next_footstep_m": _vec(nxt[:3]) if nxt is not None else None,
+        "next_footstep_yaw_rad": float(nxt[3]) if nxt is not None else None,
+        "qp_z_status": out.qp_z_status, "qp_xy_status": out.qp_xy_status,
+        "fallback": bool(out.fallback), "fallback_kind": out.fallback, "tick_ms": tick_ms,
+        "next_footstep_index": out.next_footstep_index,
+    }
+
+
+def _plan_payload(chain, t_s: float) -> dict:
+    pl = chain.planner
+    cmd = pl.commands.at(t_s) if pl.commands else None
+    steps = [f for f in chain.plan.footsteps if f.end_s >= t_s - 1e-9][:12]
+    return {"footsteps": [footstep_payload(f) for f in steps],
+            "commanded_vx_mps": cmd.vx_mps if cmd else None,
+            "commanded_vy_mps": cmd.vy_mps if cmd else None,
+            "commanded_yaw_rate_radps": cmd.yaw_rate_radps if cmd else None}
+
+
+def _plant_payload(ps) -> dict:
+    return {"com_position_m": _vec(ps.com_position_m), "com_velocity_mps": _vec(ps.com_velocity_mps),
+            "base_position_m": _vec(ps.base_position_m) if ps.base_position_m is not None else [None] * 3,
+            "base_orientation_quat_xyzw": _vec(ps.base_orientation_quat_xyzw)
+            if ps.base_orientation_quat_xyzw is not None else [None] * 4,
+            "left_force_N": ps.left_force_N, "right_force_N": ps.right_force_N,
+            "zmp_measured_m": _vec(ps.zmp_m) if ps.zmp_m is not None and np.all(np.isfinite(ps.zmp_m)) else None,
+            "joint_positions_rad": ps.joint_positions_rad or {}}
+
+
+def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str = "pybullet",
+                 gui: bool | None = None, on_progress=None) -> RunResult:
+    """Run one scenario; always writes summary.json and log.mcap under runs_dir/<name>."""
+    run_dir = Path(runs_dir) / scenario.name
+    run_dir.mkdir(parents=True, exist_ok=True)
+    log_path = run_dir / "log.mcap"
+    wall0 = time.perf_counter()
+    ts, coms, zrefs, vxs, overhang = [], [], [], [], []
+    fell_at, fall_reason, status, reason = None, None, "completed", ""
+    tick_ms: list[float] = []
+    chain = None
+    with McapLog(log_path) as log:
+        try:
+            cfg = resolve(scenario, gui)
+            chain = InProcessChain(cfg)
+            the_plant = make_plant(plant, cfg, chain.plan)
+            delta = cfg.mpc.delta_s
+            log.write("/run/info", 0.0, {"robot": scenario.robot, "name": scenario.name, "plant": plant,
+                                         "foot_length_m": cfg.robot.foot_length_m,
+                                         "foot_width_m": cfg.robot.foot_width_m,
+                                         "f_min_N": cfg.mpc.f_min_N, "delta_s": delta})
+            log.write("/planner/plan", 0.0, _plan_payload(chain, 0.0))
+            pushes = sorted(scenario.pushes, key=lambda p: p.t_s)
+            pred = None
+            phase = None
+            n_ticks = int(round(scenario.duration_s / delta))
+            try:
+                for k in range(n_ticks):
+                    t = round(k * delta, 9)
+                    ps = the_plant.state()
+                    while pushes and pushes[0].t_s <= t + 1e-9:
+                        p = pushes.pop(0)
+                        the_plant.push(p.force_N, p.duration_s)
+                        log.write("/events", t, {"kind": "push", "detail": f"{list(p.force_N)} N for {p.duration_s} s",
+                                                 "data": {"force_N": list(p.force_N), "duration_s": p.duration_s}})
+                    if the_plant.kind == "model" or pred is None:
+                        com = ComState(ps.com_position_m, ps.com_velocity_mps)
+                    else:   # the MPC integrates its own model, pulled toward the measurement
+                        g = cfg.plant.com_filter_gain
+                        com = ComState(pred[0] + g * (ps.com_position_m - pred[0]),
+                                       pred[1] + g * (ps.com_velocity_mps - pred[1]))
+                    t0 = time.perf_counter()
+                    out, replanned = chain.tick(t, com)
+                    tick_ms.append((time.perf_counter() - t0) * 1e3)
+                    log.write("/mpc/output", t, _mpc_payload(out, tick_ms[-1]))
+                    if replanned:
+                        log.write("/planner/plan", t, _plan_payload(chain, t))
+                    if out.fallback:
+                        log.write("/events", t, {"kind": "qp_fallback", "detail": f"{out.fallback}: {out.qp_xy_status}"})
+                    if out.phase != phase:
+                        log.write("/events", t, {"kind": "phase_change", "detail": out.phase})
+                        phase = out.phase
+                    the_plant.step(out, chain)
+                    pred = (out.com_position_m, out.com_velocity_mps)
+                    ps = the_plant.state()
+                    log.write("/plant/state", the_plant.t_s, _plant_payload(ps))
+                    if the_plant.joint_targets is not None and hasattr(the_plant, "kin_out"):
+                        e = the_plant.kin_out.errors
+                        log.write("/kinematics/command", the_plant.t_s, {
+                            "joint_targets_rad": dict(the_plant.joint_targets),
+                            "com_error_m": float(np.linalg.norm(e.com_m)) if hasattr(e, "com_m") else None,
+                            "foot_error_m": None})
+                    ts.append(the_plant.t_s)
+                    coms.append(np.array(ps.com_position_m))
+                    zrefs.append(out.com_height_ref_m)
+                    vxs.append(chain.planner.commanded_vx_mps(t))
+                    overhang.append(bool(ps.overhang_contact))
+                    if on_progress is not None and k % 50 == 0:
+                        on_progress(the_plant.t_s, scenario.duration_s)
+                    if ps.fallen:
+                        fell_at, fall_reason = the_plant.t_s, ps.fall_reason
+                        log.write("/events", the_plant.t_s, {"kind": "fall", "detail": ps.fall_reason})
+                        status, reason = "fell", ps.fall_reason
+                        break
+            finally:
+                the_plant.close()
+        except KeyboardInterrupt as exc:
+            status, reason = "interrupted", f"interrupted by {type(exc).__name__}"
+            log.write("/events", ts[-1] if ts else 0.0, {"kind": "error", "detail": reason})
+        except IsmpcError as exc:
+            status, reason = "error", str(exc)
+            log.write("/events", ts[-1] if ts else 0.0, {"kind": "error", "detail": reason})
+        log.write("/events", ts[-1] if ts else 0.0, {"kind": "run_end", "detail": status})
+    wall = time.perf_counter() - wall0
+    record = RunRecord(np.array(ts, float), np.array(coms, float).reshape(-1, 3), np.array(zrefs, float),
+                       np.array(vxs, float), fell_at, fall_reason, np.array(overhang, bool))
+    results = evaluate_criteria(scenario.criteria, record) if len(ts) else {}
+    metrics = record_metrics(record) if len(ts) else {"sim_time_s": 0.0}
+    metrics.update({"wall_time_s": wall,
+                    "real_time_factor": (metrics.get("sim_time_s") or 0.0) / wall if wall > 0 else None,
+                    "mpc_tick_ms_median": float(np.median(tick_ms)) if tick_ms else None,
+                    "qp_failures": chain.mpc.state.fallbacks if chain is not None else None,
+                    "replans": chain.planner.replans if chain is not None else None})
+    summary = build_summary(scenario.name, results, metrics)
+    if status in ("interrupted", "error") or not len(ts):
+        summary["passed"] = False
+    summary["status"] = status
+    summary["reason"] = reason
+    summary["plant"] = plant
+    write_summary(run_dir, summary)
+    return RunResult(summary, run_dir)
