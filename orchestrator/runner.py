@@ -72,8 +72,17 @@ def _plant_payload(ps) -> dict:
             "joint_positions_rad": ps.joint_positions_rad or {}}
 
 
+def make_chain(cfg, controllers: str):
+    """The controller chain: the cores in-process, or their FMUs through FMPy."""
+    if controllers == "fmu":
+        from .cosim import FmuChain
+
+        return FmuChain(cfg)
+    return InProcessChain(cfg)
+
+
 def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str = "pybullet",
-                 gui: bool | None = None, on_progress=None) -> RunResult:
+                 gui: bool | None = None, on_progress=None, controllers: str = "inprocess") -> RunResult:
     """Run one scenario; always writes summary.json and log.mcap under runs_dir/<name>."""
     run_dir = Path(runs_dir) / scenario.name
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -86,7 +95,7 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
     with McapLog(log_path) as log:
         try:
             cfg = resolve(scenario, gui)
-            chain = InProcessChain(cfg)
+            chain = make_chain(cfg, controllers)
             the_plant = make_plant(plant, cfg, chain.plan)
             delta = cfg.mpc.delta_s
             log.write("/run/info", 0.0, {"robot": scenario.robot, "name": scenario.name, "plant": plant,
@@ -171,5 +180,6 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
     summary["status"] = status
     summary["reason"] = reason
     summary["plant"] = plant
+    summary["controllers"] = controllers
     write_summary(run_dir, summary)
     return RunResult(summary, run_dir)
