@@ -143,5 +143,16 @@ class VelocityPlanner:
             # section 6: translate the footstep back toward the previous one until it fits
             back = foot_of_centre_m(cx_m, cy_m, yaw_rad, side, p.foot_distance_m)  # type: ignore[arg-type]
             fitted = self.elevation.fit_toward(x_m, y_m, yaw_rad, back, p.foot_size_m)
-            x_m, y_m = fitted if fitted is not None else back
+            bx_m, by_m = fitted if fitted is not None else back
+            stride_m = math.hypot(x_m - back[0], y_m - back[1])
+            # moved back to (almost) no stride at a patch edge (a riser shorter than the foot):
+            # stepping back would stand still forever, so take the nearest fit ahead instead,
+            # at most L_max further than the candidate
+            if stride_m > 1e-6 and math.hypot(bx_m - back[0], by_m - back[1]) < 0.5 * stride_m:
+                ux, uy = (x_m - back[0]) / stride_m, (y_m - back[1]) / stride_m
+                ahead = (x_m + ux * p.L_max_m, y_m + uy * p.L_max_m)
+                forward = self.elevation.fit_toward(x_m, y_m, yaw_rad, ahead, p.foot_size_m)
+                if forward is not None:
+                    bx_m, by_m = forward
+            x_m, y_m = bx_m, by_m
         return x_m, y_m, yaw_rad
