@@ -1,0 +1,67 @@
+"""Every scenario file through the real `ismpc run` entry point, on the MPC's own model."""
+import json
+from pathlib import Path
+
+import pytest
+
+from ismpc.cli.main import main
+from ismpc.orchestrator.log import read_log
+
+ROOT = Path(__file__).resolve().parents[1]
+FILES = sorted((ROOT / "scenarios").rglob("*.yaml"))
+
+
+def test_there_are_scenarios():
+    assert len(FILES) >= 12
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(ROOT / "scenarios")))
+def test_scenario_passes_on_the_model_plant(path, tmp_path, capsys):
+    code = main(["run", str(path), "--plant", "model", "--out", str(tmp_path), "--no-plots", "--json"])
+    summaries = json.loads(capsys.readouterr().out)
+    assert code == 0, json.dumps(summaries, indent=1)
+    (summary,) = summaries
+    assert summary["passed"] and summary["status"] == "completed"
+    log = read_log(Path(summary["run_dir"]) / "log.mcap", topics=["/mpc/output"])
+    assert len(log["/mpc/output"]) > 10
+
+
+def test_default_scenario_and_exit_codes(tmp_path, capsys):
+    assert main(["run", "--plant", "model", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "hrp4-walk-flat" in out and "outputs in" in out
+    run_dir = tmp_path / "hrp4-walk-flat"
+    assert {"summary.json", "log.mcap", "com_zmp_xy.png", "com_height.png", "vertical_grf.png",
+            "sagittal_velocity.png"} <= {p.name for p in run_dir.iterdir()}
+    # a criterion that cannot be met: exit 1, the summary says which
+    assert main(["run", "--plant", "model", "--out", str(tmp_path), "--no-plots",
+                 "--set", "criteria.min_progress_m=50", "--set", "duration_s=2"]) == 1
+    s = json.loads((run_dir / "summary.json").read_text())
+    assert s["criteria"]["min_progress_m"] == {"passed": False, "value": pytest.approx(s["metrics"]["progress_m"]),
+                                               "limit": 50.0}
+    # invalid input: exit 2, nothing simulated
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot: hrp5\nduration_s: 1\ncommand: [{t_s: 0, vx_mps: 0.1}]\n")
+    assert main(["run", str(bad), "--plant", "model", "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert "bad.yaml:1: robot:" in err
+    assert not (tmp_path / "x").exists()
+
+
+def test_batch_in_parallel_writes_junit(tmp_path, capsys):
+    files = [str(ROOT / "scenarios" / "paper" / "walk_variable_height.yaml"),
+             str(ROOT / "scenarios" / "paper" / "run_flat.yaml")]
+    junit = tmp_path / "junit.xml"
+    code = main(["run", *files, "--plant", "model", "--jobs", "2", "--out", str(tmp_path), "--no-plots",
+                 "--set", "duration_s=3", "--set", "criteria.min_progress_m=0.1", "--json",
+                 "--junit", str(junit)])
+    summaries = json.loads(capsys.readouterr().out)
+    assert [s["name"] for s in summaries] == ["walk_variable_height", "run_flat"]
+    import xml.etree.ElementTree as ET
+
+    suite = ET.parse(junit).getroot()
+    assert suite.get("tests") == "2"
+    failed = [s["name"] for s in summaries if not s["passed"]]
+    assert int(suite.get("failures")) == len(failed)
+    assert {c.get("name") for c in suite.iter("testcase") if c.find("failure") is not None} == set(failed)
+    assert code == (1 if failed else 0)
