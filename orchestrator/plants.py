@@ -62,6 +62,22 @@ class ModelPlant:
         pass
 
 
+def initial_feet(plan, foot_distance_m: float) -> dict:
+    """Sole poses of the robot standing on the plan's first footstep (a stance, side "both", at
+    the feet midpoint); a plan starting with a single footstep puts the other foot beside it."""
+    from ..fmus.kinematics.swing import FootPose
+    from ..fmus.planner.stance import foot_of_centre_m
+
+    f0 = plan.footsteps[0]
+    if f0.side == "both":
+        centre = (f0.x_m, f0.y_m)
+    else:
+        off = 0.5 * foot_distance_m * (1.0 if f0.side == "left" else -1.0)
+        centre = (f0.x_m + off * np.sin(f0.yaw_rad), f0.y_m - off * np.cos(f0.yaw_rad))
+    return {side: FootPose(*foot_of_centre_m(centre[0], centre[1], f0.yaw_rad, side, foot_distance_m),
+                           f0.z_m, f0.yaw_rad, f0.slope_rad) for side in ("left", "right")}
+
+
 class PybulletPhysicsPlant:
     """PyBullet HRP-4 / OP3 with the kinematic controller turning the MPC's CoM and footsteps
     into joint position targets."""
@@ -75,21 +91,17 @@ class PybulletPhysicsPlant:
         robot = cfg.robot
         self.kin = KinematicController.from_robot(robot, cfg.swing_height_m, cfg.mpc.delta_s)
         f0 = plan.footsteps[0]
-        feet = [f for f in plan.footsteps[1:3]]
-        from ..fmus.kinematics.swing import FootPose
-
-        poses = {f.side: FootPose(f.x_m, f.y_m, f.z_m, f.yaw_rad, f.slope_rad) for f in feet}
-        if "left" not in poses or "right" not in poses:   # first support and its neighbour
-            half = cfg.planner.foot_distance_m / 2
-            poses = {"left": FootPose(f0.x_m, f0.y_m + half, f0.z_m), "right": FootPose(f0.x_m, f0.y_m - half, f0.z_m)}
+        poses = initial_feet(plan, cfg.planner.foot_distance_m)
         start = self.kin.reset(left_sole=poses["left"], right_sole=poses["right"],
                                com_position_m=np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]))
         posture = dict(start.joint_positions_rad)
         spec = replace(robot, initial_posture_rad=posture)
+        base = start.q[:7]     # the IK's base pose: its soles lie exactly on the ground
         p = cfg.plant
         self.sim = PybulletPlant(spec, cfg.scenario.terrain, physics_rate_hz=p.physics_rate_hz,
                                  gui=p.gui, friction=p.friction, solver_iterations=p.solver_iterations,
-                                 start_x_m=f0.x_m, start_y_m=f0.y_m)
+                                 start_x_m=f0.x_m, start_y_m=f0.y_m, start_yaw_rad=f0.yaw_rad,
+                                 start_base_pose=(base[:3], base[3:]))
         self.joint_targets = posture
         self.kin_out = start
         self._last = self.sim.measure()

@@ -22,7 +22,7 @@ from ...fmus.common.terrain import Terrain
 from ...fmus.mpc.params import GRAVITY_MPS2
 from ...robots import RobotSpec
 from .measurement import CONTACT_FORCE_MIN_N, Measurement, events_only, frozen, summarize_contacts
-from .robot import RobotBody, base_pose, load_body, place_standing, whole_body_com
+from .robot import RobotBody, base_pose, load_body, place_at_base_pose, place_standing, whole_body_com
 from .world import World, build_world, ground_height_m
 
 DEFAULT_SOLVER_ITERATIONS = 20
@@ -38,7 +38,8 @@ class PybulletPlant:
                  solver_iterations: int = DEFAULT_SOLVER_ITERATIONS,
                  position_gain: float = DEFAULT_POSITION_GAIN,
                  velocity_gain: float = DEFAULT_VELOCITY_GAIN,
-                 start_x_m: float = 0.0, start_y_m: float = 0.0, start_yaw_rad: float = 0.0) -> None:
+                 start_x_m: float = 0.0, start_y_m: float = 0.0, start_yaw_rad: float = 0.0,
+                 start_base_pose: tuple | None = None, interpolate_targets: bool = True) -> None:
         if not physics_rate_hz > 0:
             raise ConfigError(f"plant.physics_rate_hz must be positive, got {physics_rate_hz!r}")
         if friction < 0:
@@ -53,6 +54,8 @@ class PybulletPlant:
         self.solver_iterations = int(solver_iterations)
         self.position_gain, self.velocity_gain = float(position_gain), float(velocity_gain)
         self.start = (float(start_x_m), float(start_y_m), float(start_yaw_rad))
+        self.start_base_pose = start_base_pose
+        self.interpolate_targets = bool(interpolate_targets)
         mode = pybullet.GUI if gui else pybullet.DIRECT
         self.client = bullet_client.BulletClient(connection_mode=mode)
         self.world: World | None = None
@@ -65,7 +68,10 @@ class PybulletPlant:
         """Rebuild the world and stand the robot in its initial posture, at rest, time 0.
 
         (x_m, y_m) is the midpoint of the soles and yaw_rad the heading (default: the start pose
-        given to the constructor); the soles are lift_m above the ground there (0: on it)."""
+        given to the constructor); the soles are lift_m above the ground there (0: on it).
+        With start_base_pose (URDF base frame position m, quaternion xyzw) given to the
+        constructor and no pose given here, the base is put exactly there instead (a pose
+        from the whole-body IK, whose soles are on the ground)."""
         x = self.start[0] if x_m is None else x_m
         y = self.start[1] if y_m is None else y_m
         yaw = self.start[2] if yaw_rad is None else yaw_rad
@@ -80,13 +86,17 @@ class PybulletPlant:
                                     numSolverIterations=self.solver_iterations, numSubSteps=0)
         self.world = build_world(c, self.terrain, self.friction)
         self.body = load_body(c, self.spec)
-        place_standing(c, self.body, self.spec, x, y, yaw, ground_z, lift_m)
+        if self.start_base_pose is not None and x_m is None and y_m is None and yaw_rad is None:
+            place_at_base_pose(c, self.body, self.spec, *self.start_base_pose)
+        else:
+            place_standing(c, self.body, self.spec, x, y, yaw, ground_z, lift_m)
         self._tick = 0
         self._pushes: list[list] = []      # [force_N, physics steps left]
         self._fall_reason, self._fall_time_s = "", None
         self._overhang = False
         self._wall_start = time.perf_counter()
         self._targets = dict(self.spec.initial_posture_rad)
+        self._moving = False
         self._send_targets()
 
     def close(self) -> None:
@@ -106,12 +116,14 @@ class PybulletPlant:
     def t_s(self) -> float:
         return self._tick / self.physics_rate_hz
 
-    def _send_targets(self) -> None:
+    def _send_targets(self, positions_rad=None, velocities_radps=None) -> None:
         names = self.spec.joint_names
         n = len(names)
+        positions = [self._targets[j] for j in names] if positions_rad is None else list(positions_rad)
+        velocities = [0.0] * n if velocities_radps is None else list(velocities_radps)
         self.client.setJointMotorControlArray(
             self.body.body_id, self.body.indices, pybullet.POSITION_CONTROL,
-            targetPositions=[self._targets[j] for j in names], targetVelocities=[0.0] * n,
+            targetPositions=positions, targetVelocities=velocities,
             forces=list(self.body.efforts_Nm), positionGains=[self.position_gain] * n,
             velocityGains=[self.velocity_gain] * n)
 
@@ -131,16 +143,37 @@ class PybulletPlant:
         return steps
 
     def step(self, duration_s: float, joint_targets_rad: dict[str, float] | None = None) -> None:
-        """Hold the joint position targets (rad; joints not named keep theirs) for duration_s."""
+        """Move the joint position targets (rad; joints not named keep theirs) to joint_targets_rad
+        over duration_s and hold them.
+
+        With interpolate_targets (constructor) the targets ramp linearly from the previous ones
+        over the physics steps of duration_s, the servo velocity target being the ramp's slope
+        (rad/s): a controller updating at a lower rate than the physics then drives the joints
+        smoothly instead of in jumps at each update. Without it they jump at once. A step()
+        without targets holds the last ones at zero velocity.
+        """
+        n_steps = self._steps(duration_s, "step duration_s")
+        ramp = None
         if joint_targets_rad:
             unknown = sorted(set(joint_targets_rad) - set(self._targets))
             if unknown:
                 raise ConfigError(f"unknown joint(s) {unknown}; valid: {', '.join(self.spec.joint_names)}")
+            names = self.spec.joint_names
+            before = np.array([self._targets[j] for j in names])
             self._targets.update({k: float(v) for k, v in joint_targets_rad.items()})
+            after = np.array([self._targets[j] for j in names])
+            if self.interpolate_targets and n_steps > 1:
+                ramp = (before, after - before, (after - before) / duration_s)
+            else:
+                self._send_targets()
+        elif self._moving:        # targets held: stop the previous ramp's velocity target
             self._send_targets()
+        self._moving = ramp is not None
         c, body = self.client, self.body
         step_simulation, contact_points = c.stepSimulation, c.getContactPoints   # bound once: hot loop
-        for _ in range(self._steps(duration_s, "step duration_s")):
+        for i in range(n_steps):
+            if ramp is not None:
+                self._send_targets(ramp[0] + ramp[1] * ((i + 1) / n_steps), ramp[2])
             if self._pushes:
                 com = c.getBasePositionAndOrientation(body.body_id)[0]
                 for push in self._pushes:

@@ -78,6 +78,14 @@ def base_pose(client, robot: RobotBody) -> tuple[np.ndarray, np.ndarray]:
     return np.array(pos), np.array(orn)
 
 
+def place_at_base_pose(client, robot: RobotBody, spec: RobotSpec, position_m, quat_xyzw) -> None:
+    """Initial posture at rest with the URDF base link frame at (position_m, quat_xyzw): the pose a
+    whole-body IK computed for that posture with the soles on the ground."""
+    for name, idx in robot.joint_index.items():
+        client.resetJointState(robot.body_id, idx, spec.initial_posture_rad[name], 0.0)
+    set_base_pose(client, robot, tuple(float(v) for v in position_m), tuple(float(v) for v in quat_xyzw))
+
+
 def place_standing(client, robot: RobotBody, spec: RobotSpec, x_m: float, y_m: float,
                    yaw_rad: float, ground_z_m: float, lift_m: float = 0.0) -> None:
     """Initial posture at rest, midpoint of the soles at (x, y), soles on the ground at ground_z_m
