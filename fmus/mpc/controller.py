@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..common.plan import Plan
+from .boxqp import solve_box_qp
 from .dynamics import interval_matrices
 from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
@@ -59,6 +60,7 @@ class MpcState:
     zmp_prev_xy: np.ndarray | None = None
     last_xy_solution: np.ndarray | None = None
     fallbacks: int = 0
+    z_active_lo: np.ndarray | None = None      # QP-z samples at f_min last tick (active-set guess)
     # last adapted position of each footstep the QP could move, by start_s: once a footstep
     # touches the ground this is where it stands
     adapted_xy: dict[float, tuple[float, float]] = field(default_factory=dict)
@@ -93,7 +95,12 @@ class IsMpc:
         # stage 1: QP-z
         f_prev = st.f_prev_N if st.f_prev_N is not None else m * g
         zp = build_qp_z(self.vmodel, tl, pos[2], vel[2], f_prev)
-        zsol = self._z_backend.solve(zp)
+        zsol = None
+        if p.solver == "proxqp":   # default path: the exact box solver, ProxQP if it does not converge
+            guess = None if st.z_active_lo is None else np.append(st.z_active_lo[1:], st.z_active_lo[-1])
+            zsol, st.z_active_lo = solve_box_qp(zp, guess)
+        if zsol is None or not zsol.found:
+            zsol = self._z_backend.solve(zp)
         if zsol.found:
             w = zsol.x
         else:  # box-constrained and convex: only a numerical failure lands here; clip the

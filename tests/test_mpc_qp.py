@@ -1,0 +1,90 @@
+"""Structure of the built QPs (which rows are active when) and agreement between solvers."""
+import numpy as np
+import pytest
+
+import mpc_plans as mp
+from ismpc.fmus.mpc.boxqp import solve_box_qp
+from ismpc.fmus.mpc.horizontal import build_qp_xy
+from ismpc.fmus.mpc.params import HRP4_MPC
+from ismpc.fmus.mpc.qp import INF, ProxQpWorkspace, QpsolversBackend
+from ismpc.fmus.mpc.timeline import FLIGHT, sample_plan
+from ismpc.fmus.mpc.vertical import VerticalModel, build_qp_z, vertical_prediction
+
+P = HRP4_MPC.with_overrides({"lateral_displacement_m": 0.18})
+MG = P.mass_kg * P.gravity_mps2
+
+
+def running_timeline(t_s=2.0):
+    plan = mp.run_flat(20)
+    return plan, sample_plan(plan, t_s, P.delta_s, P.P)
+
+
+def test_qp_z_bounds_follow_the_phases():
+    _, tl = running_timeline()
+    qp = build_qp_z(VerticalModel(P), tl, 0.72, 0.1, 400.0)
+    flight = tl.phase[:P.C] == FLIGHT
+    assert flight.any() and (~flight).any()
+    np.testing.assert_array_equal(qp.l[flight], 0.0)        # f_z = 0 in flight, eq. (10)
+    np.testing.assert_array_equal(qp.u[flight], 0.0)
+    np.testing.assert_allclose(qp.l[~flight], P.f_min_N / MG)  # f_z >= f_min, eq. (9)
+    assert np.all(qp.u[~flight] >= INF)
+    assert np.all(np.linalg.eigvalsh(qp.H) > 0)
+
+
+def test_box_solver_matches_proxqp_and_daqp():
+    plan, _ = running_timeline()
+    model = VerticalModel(P)
+    ws = ProxQpWorkspace(box=True, warm_start=False, eps_abs=1e-10)
+    daqp = QpsolversBackend("daqp")
+    for t in np.arange(1.0, 4.0, 0.13):
+        qp = build_qp_z(model, sample_plan(plan, t, P.delta_s, P.P), 0.70 + 0.05 * np.sin(t), 0.2, 350.0)
+        ours, _ = solve_box_qp(qp)
+        assert ours.found
+        np.testing.assert_allclose(ours.x, ws.solve(qp).x, atol=1e-8)
+        np.testing.assert_allclose(ours.x, daqp.solve(qp).x, atol=1e-8)
+
+
+def horizontal(tl, plan, t_s):
+    """QP-xy at t_s from the state the closed loop reaches there."""
+    _, states, _ = mp.closed_loop(plan, P, t_s + P.delta_s)
+    s = states[-1]
+    model = VerticalModel(P)
+    qpz = build_qp_z(model, tl, s.position_m[2], s.velocity_mps[2], MG)
+    w, _ = solve_box_qp(qpz)
+    vp = vertical_prediction(model, tl, s.position_m[2], s.velocity_mps[2], w.x)
+    return build_qp_xy(P, tl, vp.lambda_1ps2, vp.z_m[P.C] - tl.z_mc_m[P.C],
+                       [s.position_m[0], s.velocity_mps[0]], [s.position_m[1], s.velocity_mps[1]], t_s)
+
+
+def test_qp_xy_flight_samples_have_no_active_zmp_row():
+    plan, tl = running_timeline()
+    hp = horizontal(tl, plan, 2.0)
+    assert not hp.coupled and hp.problem is None
+    flight = tl.phase[:P.C] == FLIGHT
+    for axis in hp.axes:
+        zmp_rows = slice(0, P.C)
+        assert np.all(axis.l[zmp_rows][flight] <= -INF) and np.all(axis.u[zmp_rows][flight] >= INF)
+        assert np.all(np.abs(axis.u[zmp_rows][~flight] - axis.l[zmp_rows][~flight] - 0.08) < 1e-12)
+        # the stability constraint does not see the ZMP in flight
+        assert np.all(axis.A[0, :P.C][flight] == 0.0)
+
+
+def test_turning_couples_x_and_y_and_solvers_agree():
+    plan = mp.turning_walk(0.3)
+    tl = sample_plan(plan, 3.0, P.delta_s, P.P)
+    hp = horizontal(tl, plan, 3.0)
+    assert hp.coupled and hp.axes is None
+    ours = ProxQpWorkspace().solve(hp.problem)
+    other = QpsolversBackend("quadprog").solve(hp.problem)
+    assert ours.found and other.found
+    np.testing.assert_allclose(ours.x, other.x, atol=1e-6)
+    r = hp.problem.C @ ours.x
+    assert np.all(r >= hp.problem.l - 1e-7) and np.all(r <= hp.problem.u + 1e-7)
+    np.testing.assert_allclose(hp.problem.A @ ours.x, hp.problem.b, atol=1e-7)
+
+
+def test_unknown_solver_is_a_clear_error():
+    from ismpc.fmus.common.errors import SolverError
+
+    with pytest.raises(SolverError, match="not installed; available"):
+        QpsolversBackend("no-such-solver")
