@@ -101,11 +101,14 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     sup = support.astype(float)
     WvC = Wv[:C]
     # per-axis cost: ||X_z - X_mc||^2 (support samples) + alpha ||Delta X_z||^2 + beta ||X_f - X^_f||^2
-    Dd = np.eye(C) - np.eye(C, k=-1)
     keep = np.concatenate([[1.0 if (prev_zmp_xy is not None and support[0]) else 0.0],
                            (support[1:] & support[:-1]).astype(float)])
+    # 2 (I + alpha D' diag(keep) D), D the difference matrix: tridiagonal. Flight samples get
+    # the unit pin instead of the tracking term.
     H1 = np.zeros((n1, n1))
-    H1[:C, :C] = 2.0 * (np.diag(sup + (~support)) + params.alpha_xy * Dd.T @ (keep[:, None] * Dd))
+    ar = np.arange(C)
+    H1[ar, ar] = 2.0 * (1.0 + params.alpha_xy * (keep + np.append(keep[1:], 0.0)))
+    H1[ar[1:], ar[:-1]] = H1[ar[:-1], ar[1:]] = -2.0 * params.alpha_xy * keep[1:]
     H1[:C, C:] = -2.0 * sup[:, None] * WvC
     H1[C:, :C] = H1[:C, C:].T
     slot_used = np.zeros(F, dtype=bool)
@@ -125,7 +128,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
         qs.append(q)
     # ZMP constraints (13) in the frame of the moving region: rows R(yaw)^T (p_z - p_mc)
     M = np.zeros((C, n1))
-    M[:, :C] = np.eye(C)
+    M[ar, ar] = 1.0
     M[:, C:] = -WvC
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
     yaws = np.concatenate([tl.yaw_rad[:C][support], [steps[j].yaw_rad for j in fv.indices]])

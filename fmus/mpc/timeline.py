@@ -62,9 +62,14 @@ def _padded(footsteps: tuple[Footstep, ...], t_end_s: float) -> tuple[Footstep, 
     return tuple(steps)
 
 
+_starts_of: list = [None, None]   # the last plan seen and its start times (plans are immutable)
+
+
 def _window(plan: Plan, t0_s: float, t1_s: float) -> tuple[int, tuple[Footstep, ...]]:
     """First index and footsteps whose steps overlap [t0_s, t1_s] (one before, for eq. (15))."""
-    starts = [f.start_s for f in plan.footsteps]
+    if _starts_of[0] is not plan:
+        _starts_of[:] = [plan, [f.start_s for f in plan.footsteps]]
+    starts = _starts_of[1]
     lo = max(bisect.bisect_right(starts, t0_s + _EPS_S) - 2, 0)
     hi = bisect.bisect_right(starts, t1_s + _EPS_S) + 1
     return lo, plan.footsteps[lo:hi]

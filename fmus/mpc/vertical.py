@@ -41,6 +41,14 @@ class VerticalModel:
         self.n_delta = d * np.arange(1, C + 1)
         self.Dm = np.eye(C) - np.eye(C, k=-1)                # differences, first against previous
         self.params = params
+        g, mg = params.gravity_mps2, params.mass_kg * params.gravity_mps2
+        self.Az, self.Av = self.Sz * g, self.Sv * g          # sensitivities of z, zdot to w
+        self.beta_w = params.beta_z * mg * mg                # beta_z in N^-2 -> per (f/(m g))^2
+        # the Hessian depends on nothing that changes between ticks
+        self.H = 2.0 * (self.Az.T @ self.Az + params.alpha_z * self.Av.T @ self.Av
+                        + self.beta_w * self.Dm.T @ self.Dm)
+        self.AzT, self.AvT = self.Az.T.copy(), self.Av.T.copy()
+        self.eye = np.eye(C)
 
     def gravity_normal(self, tl: Timeline) -> np.ndarray:
         """g'_z per interval: the gravity component normal to the support patch (eq. (25))."""
@@ -56,17 +64,14 @@ def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float
     z_ref = tl.z_mc_m[1:C + 1] + tl.h_m[1:C + 1]                 # eq. (11)
     z_free = z0_m + model.n_delta * zdot0_mps - model.Sz @ gz
     v_free = zdot0_mps - model.Sv @ gz
-    Az, Av = model.Sz * g, model.Sv * g                          # sensitivities to w
-    beta = p.beta_z * mg * mg
-    H = 2.0 * (Az.T @ Az + p.alpha_z * Av.T @ Av + beta * model.Dm.T @ model.Dm)
-    grad = 2.0 * (Az.T @ (z_free - z_ref) + p.alpha_z * Av.T @ v_free)
-    grad[0] -= 2.0 * beta * (f_prev_N / mg)
+    grad = 2.0 * (model.AzT @ (z_free - z_ref) + p.alpha_z * (model.AvT @ v_free))
+    grad[0] -= 2.0 * model.beta_w * (f_prev_N / mg)
     # bounds: (9) with the slope-raised minimum in support, (10) in flight
     flight = tl.phase[:C] == FLIGHT
     f_min = p.f_min_N + p.mass_kg * g * np.abs(np.sin(tl.slope_rad[:C])) / p.friction_coefficient
     lo = np.where(flight, 0.0, f_min / mg)
     hi = np.where(flight, 0.0, INF)
-    return Problem(H=H, g=grad, A=np.zeros((0, C)), b=np.zeros(0), C=np.eye(C), l=lo, u=hi)
+    return Problem(H=model.H, g=grad, A=np.zeros((0, C)), b=np.zeros(0), C=model.eye, l=lo, u=hi)
 
 
 def vertical_prediction(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
