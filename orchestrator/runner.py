@@ -110,12 +110,12 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
             try:
                 for k in range(n_ticks):
                     t = round(k * delta, 9)
-                    ps = the_plant.state()
                     while pushes and pushes[0].t_s <= t + 1e-9:
                         p = pushes.pop(0)
                         the_plant.push(p.force_N, p.duration_s)
                         log.write("/events", t, {"kind": "push", "detail": f"{list(p.force_N)} N for {p.duration_s} s",
                                                  "data": {"force_N": list(p.force_N), "duration_s": p.duration_s}})
+                    ps = the_plant.state()   # after the pushes: a point-mass push acts at once
                     if the_plant.kind == "model" or pred is None:
                         com = ComState(ps.com_position_m, ps.com_velocity_mps)
                     else:   # the MPC integrates its own model, pulled toward the measurement

@@ -65,3 +65,16 @@ def test_batch_in_parallel_writes_junit(tmp_path, capsys):
     assert int(suite.get("failures")) == len(failed)
     assert {c.get("name") for c in suite.iter("testcase") if c.find("failure") is not None} == set(failed)
     assert code == (1 if failed else 0)
+
+
+def test_run_push_is_absorbed_only_with_footstep_adaptation(tmp_path, capsys):
+    path = str(ROOT / "scenarios" / "paper" / "run_push.yaml")
+    assert main(["run", path, "--plant", "model", "--out", str(tmp_path / "a"), "--no-plots"]) == 0
+    assert main(["run", path, "--plant", "model", "--out", str(tmp_path / "b"), "--no-plots",
+                 "--set", "mpc.footstep_adaptation=false"]) == 1
+    s = json.loads((tmp_path / "b" / "run_push" / "summary.json").read_text())
+    assert s["status"] == "fell" and not s["criteria"]["no_fall"]["passed"]
+    assert 5.15 < s["metrics"]["fell_at_s"] < 12.0           # after the first push
+    events = read_log(tmp_path / "b" / "run_push" / "log.mcap", topics=["/events"])["/events"]
+    kinds = [e["kind"] for _, e in events]
+    assert kinds.count("push") >= 1 and "fall" in kinds and kinds[-1] == "run_end"

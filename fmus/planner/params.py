@@ -101,12 +101,13 @@ def hrp4_planner_params(**overrides: Any) -> PlannerParams:
 def op3_planner_params(**overrides: Any) -> PlannerParams:
     """OP3 defaults (paper section 8: alpha 0.4, T_bar 0.6 s, L_bar 0.07 m, L_max 0.15 m, h 0.22 m).
 
-    The head top is about 0.26 m above the CoM; head_clearance_m adds a 0.03 m margin.
+    The head top is about 0.242 m above the CoM in the model; head_clearance_m adds a 0.013 m margin
+    (the knee limit lets the OP3 crouch to about 0.19 m).
     """
     values: dict[str, Any] = dict(
         alpha=0.4, T_bar_s=0.6, L_bar_m=0.07, L_max_m=0.15, double_support_fraction=0.25,
         foot_distance_m=0.09, foot_length_m=0.127, foot_width_m=0.078, com_height_m=0.22,
-        head_clearance_m=0.29, min_com_height_m=0.15, initial_double_support_s=0.6,
+        head_clearance_m=0.255, min_com_height_m=0.19, initial_double_support_s=0.6,
         preview_horizon_s=2.0, time_quantum_s=0.025,
     )
     values.update(overrides)

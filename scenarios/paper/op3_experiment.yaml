@@ -9,9 +9,9 @@
 #
 # Terrain (the paper gives no dimensions): the floor, an overhang over x in [0.6, 0.8] m, and
 # from x = 1.3 m ground raised by 0.02 m ("slightly elevated").
-# The overhang's bottom is at 0.45 m: the head top (0.242 m above the CoM) at h = 0.22 m
-# would reach 0.462 m, so the robot must crouch below h = 0.208 m to pass; the planner lowers
-# h under it (and back up after), down to at most its minimum for the OP3.
+# The overhang's bottom is at 0.46 m: the head top (0.242 m above the CoM) at h = 0.22 m
+# would reach 0.462 m, so the robot must crouch below h = 0.218 m to pass; the planner lowers
+# h to 0.46 - 0.255 (head clearance) = 0.205 m under it, and back up after.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: the walk, the crouch and the step up without a fall, and
@@ -33,7 +33,7 @@ terrain:
     - {x_m: [-0.5, 1.3], y_m: [-0.5, 0.5], z_m: 0.0}
     - {x_m: [1.3, 4.0], y_m: [-0.5, 0.5], z_m: 0.02}
   overhangs:
-    - {x_m: [0.6, 0.8], y_m: [-0.5, 0.5], z_m: [0.45, 0.6]}
+    - {x_m: [0.6, 0.8], y_m: [-0.5, 0.5], z_m: [0.46, 0.6]}
 
 command:
   - {t_s: 0.0, vx_mps: 0.12}
