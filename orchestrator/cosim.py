@@ -1,0 +1,222 @@
+"""The controller chain through its FMUs: planner.fmu -> mpc.fmu (-> kinematics.fmu), FMPy.
+
+FmuChain has the interface of ismpc.orchestrator.chain.InProcessChain, so the
+runner and the plants take either: tick(t_s, com, swing_foot_xy=None) ->
+(MpcOutput, replanned), .plan, .planner (.commands, .commanded_vx_mps(t),
+.replans) and .mpc.state.fallbacks. It co-simulates with a fixed communication
+step delta = the MPC sampling time, in Gauss-Seidel order: at each
+communication point t the planner steps first (its window at t), then the MPC
+(its tick at t, the CoM predicted for t + delta), then, when the physics plant
+asks through joint_targets(t, out), the kinematics (joint targets for t + delta).
+Values move between them by the wiring table (ismpc.orchestrator.wiring,
+checked before the first step), one fmi2Set / fmi2Get call per FMI type per
+FMU per step. Every FMI status is checked: CosimError names the FMU, the call
+and the simulated time. How the planner's inputs reproduce the in-process
+replanning: ismpc.orchestrator.cosim_plan.
+
+fmu_dir None: the three FMUs are built once per process into a temporary folder.
+"""
+from __future__ import annotations
+
+import atexit
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..fmus.common.errors import ConfigError
+from ..fmus.common.plan import Plan
+from ..fmus.mpc import ComState, MpcOutput
+from .chain import command_schedule
+from .config import RunConfig
+from .cosim_bus import Bus
+from .cosim_params import (check_fmu_parameters, kinematics_parameters, mpc_parameters,
+                           planner_parameters)
+from .cosim_plan import LandedFeet, mpc_output, plan_changed
+from .cosim_slave import CosimError, FmuInstance
+from .wiring import chain_wiring, check_wiring
+
+__all__ = ["CosimError", "FmuChain", "built_fmu_dir"]
+
+KINDS = ("planner", "mpc", "kinematics")
+_BUILT: dict[str, Path] = {}
+_EPS_S = 1e-9
+
+
+def built_fmu_dir() -> Path:
+    """A folder with planner.fmu, mpc.fmu and kinematics.fmu built from this ismpc, once per
+    process (removed at exit)."""
+    if "dir" not in _BUILT:
+        from ..fmus.build import build_fmus
+
+        out = Path(tempfile.mkdtemp(prefix="ismpc_cosim_fmus_"))
+        atexit.register(shutil.rmtree, out, True)
+        build_fmus(out)
+        _BUILT["dir"] = out
+    return _BUILT["dir"]
+
+
+class PlannerView:
+    """What the runner reads of the planner: the command schedule, replans, the command."""
+
+    def __init__(self, cfg: RunConfig) -> None:
+        self.commands = command_schedule(cfg)
+        self.replans = 0
+
+    def commanded_vx_mps(self, t_s: float) -> float:
+        return float(self.commands.at(t_s).vx_mps) if self.commands else float("nan")
+
+
+@dataclass
+class MpcCounters:
+    fallbacks: int = 0   # QP-xy fallbacks since the start (the MPC FMU's fallback_count)
+    ticks: int = 0
+
+
+@dataclass
+class MpcView:
+    state: MpcCounters
+
+
+class FmuChain:
+    """The planner, MPC and (with kinematics=True) kinematics FMUs, co-simulated."""
+
+    def __init__(self, cfg: RunConfig, fmu_dir: str | Path | None = None, kinematics: bool = True) -> None:
+        check_fmu_parameters(cfg)
+        self.cfg = cfg
+        self.delta_s = float(cfg.mpc.delta_s)
+        folder = built_fmu_dir() if fmu_dir is None else Path(fmu_dir)
+        kinds = KINDS if kinematics else KINDS[:2]
+        self.planner = PlannerView(cfg)
+        self.mpc = MpcView(MpcCounters())
+        self.landed = LandedFeet()
+        self.kinematics_outputs: dict[str, Any] = {}
+        self.fmus: dict[str, FmuInstance] = {}
+        try:
+            for kind in kinds:
+                self.fmus[kind] = FmuInstance(kind, folder / f"{kind}.fmu")
+            wiring = check_wiring(chain_wiring(kinematics),
+                                  {k: f.model_description for k, f in self.fmus.items()})
+            self.bus = Bus(wiring, self.fmus, chain_wiring(kinematics).host_ports)
+            self._initialise(wiring)
+        except BaseException:
+            self.close()
+            raise
+        self._t_next_s = 0.0
+        self._t_last_s: float | None = None
+        self._plan = self._read_plan()
+
+    # -- set-up --------------------------------------------------------------------------------
+    def _initialise(self, wiring) -> None:
+        parameters = {"planner": planner_parameters(self.cfg), "mpc": mpc_parameters(self.cfg),
+                      "kinematics": kinematics_parameters(self.cfg)}
+        self._set_host_command(0.0)
+        self.bus.set_host({"use_measured_feet": False, "use_swing_foot": False})
+        defaults: dict[str, dict[str, Any]] = {}
+        for component, name, _, value in wiring.defaults:
+            defaults.setdefault(component, {})[name] = value
+        for kind, fmu in self.fmus.items():
+            fmu.set_values(parameters[kind])
+            fmu.setup(0.0)
+            fmu.enter_initialization()
+            fmu.set_values(defaults.get(kind, {}))
+            self.bus.write_inputs(kind)
+            fmu.exit_initialization()
+            self.bus.read_outputs(kind)
+        self.kinematics_outputs = self.bus.values("kinematics") if "kinematics" in self.fmus else {}
+
+    def _set_host_command(self, t_s: float) -> None:
+        cmd = self.planner.commands.at(t_s) if self.planner.commands else None
+        self.bus.set_host({"vx_mps": cmd.vx_mps if cmd else 0.0, "vy_mps": cmd.vy_mps if cmd else 0.0,
+                           "yaw_rate_radps": cmd.yaw_rate_radps if cmd else 0.0,
+                           "com_height_m": (cmd.com_height_m or 0.0) if cmd else 0.0})
+
+    def _read_plan(self) -> Plan:
+        from ..fmus.fmi_plan_codec import decode_plan
+
+        v = self.bus.values("planner")
+        if v["window_truncated"]:
+            raise CosimError(f"planner.fmu at t = {self.fmus['planner'].t_s:.6f} s: the plan window "
+                             f"needs more footsteps than the FMU carries; the MPC would see a cut plan")
+        return decode_plan(v)
+
+    # -- the chain's interface -----------------------------------------------------------------
+    @property
+    def plan(self) -> Plan:
+        """The planner FMU's current window (index 0: the current support), the plan the MPC
+        ticked on; MpcOutput footstep indices refer to it."""
+        return self._plan
+
+    def tick(self, t_s: float, com: ComState, swing_foot_xy: np.ndarray | None = None) -> tuple[MpcOutput, bool]:
+        """Planner then MPC at the communication point t_s (s); the CoM state at t_s."""
+        if abs(t_s - self._t_next_s) > _EPS_S:
+            raise CosimError(f"FmuChain.tick at t = {t_s:.6f} s: the next communication point is "
+                             f"{self._t_next_s:.6f} s (fixed step {self.delta_s} s, from 0)")
+        bus = self.bus
+        self._set_host_command(t_s)
+        bus.set_host(self.landed.planner_inputs(self._plan, t_s))
+        p, v = np.asarray(com.position_m, float), np.asarray(com.velocity_mps, float)
+        bus.set_host({**{f"com_{a}_m": float(p[i]) for i, a in enumerate("xyz")},
+                      **{f"com_v{a}_mps": float(v[i]) for i, a in enumerate("xyz")}})
+        if swing_foot_xy is None:
+            bus.set_host({"use_swing_foot": False})
+        else:
+            bus.set_host({"use_swing_foot": True, "swing_foot_x_m": float(swing_foot_xy[0]),
+                          "swing_foot_y_m": float(swing_foot_xy[1])})
+        self._step("planner", t_s)
+        previous, self._plan = self._plan, self._read_plan() if bus.changed("planner") else self._plan
+        replanned = plan_changed(previous, self._plan)
+        self.planner.replans += int(replanned)
+        self._step("mpc", t_s)
+        mv = bus.values("mpc")
+        out = mpc_output(t_s, mv, len(self._plan.footsteps))
+        self.landed.update(self._plan, out)
+        self.mpc.state.fallbacks, self.mpc.state.ticks = int(mv["fallback_count"]), int(mv["tick"])
+        self._t_last_s, self._t_next_s = t_s, t_s + self.delta_s
+        return out, replanned
+
+    def _step(self, kind: str, t_s: float) -> None:
+        self.bus.write_inputs(kind)
+        self.fmus[kind].do_step(t_s, self.delta_s)
+        self.bus.read_outputs(kind)
+
+    def joint_targets(self, t_s: float, out: MpcOutput) -> dict[str, float]:
+        """Step kinematics.fmu at t_s, after tick(t_s): the joint position targets (rad, by joint
+        name) for t_s + delta, from the plan window and the MPC outputs of that tick (`out`,
+        which must be that tick's). The physics plant sends them to its position servos.
+        The FMU's other outputs (sole targets, IK errors, contacts) are in kinematics_outputs."""
+        if "kinematics" not in self.fmus:
+            raise ConfigError("FmuChain(kinematics=False) has no kinematics FMU: create it with "
+                              "kinematics=True to get joint targets")
+        if self._t_last_s is None or abs(t_s - self._t_last_s) > _EPS_S or abs(out.t_s - t_s) > _EPS_S:
+            raise CosimError(f"joint_targets(t = {t_s:.6f} s, out at {out.t_s:.6f} s): call it after "
+                             f"tick(t) with that tick's output (last tick: {self._t_last_s})")
+        self._step("kinematics", t_s)
+        return self._joints()
+
+    def initial_joint_targets(self) -> dict[str, float]:
+        """The kinematics FMU's standing posture after its initialisation (rad, by joint name)."""
+        if "kinematics" not in self.fmus:
+            raise ConfigError("FmuChain(kinematics=False) has no kinematics FMU")
+        return self._joints()
+
+    def _joints(self) -> dict[str, float]:
+        from ..fmus.fmi_kinematics_io import JOINT_NAMES
+
+        self.kinematics_outputs = v = self.bus.values("kinematics")
+        names = JOINT_NAMES[self.cfg.scenario.robot]
+        return {name: float(v[f"q[{i}]"]) for i, name in enumerate(names)}
+
+    def close(self) -> None:
+        """Terminate and free the FMU instances."""
+        for fmu in self.fmus.values():
+            fmu.close()
+
+    def __enter__(self) -> "FmuChain":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
