@@ -41,8 +41,10 @@ def run_one(req: RunRequest) -> dict:
     return summary
 
 
-def run_batch(requests: list[RunRequest], jobs: int = 1, stream=sys.stderr) -> list[dict]:
-    """Run the requests, `jobs` at a time, printing progress; summaries in request order."""
+def run_batch(requests: list[RunRequest], jobs: int = 1, stream=None) -> list[dict]:
+    """Run the requests, `jobs` at a time, printing progress (to stderr by default); summaries in
+    request order."""
+    stream = sys.stderr if stream is None else stream
     results: list[dict | None] = [None] * len(requests)
     t0 = time.perf_counter()
     if jobs <= 1 or len(requests) == 1:
