@@ -89,7 +89,8 @@ class PybulletPhysicsPlant:
 
         self.cfg = cfg
         robot = cfg.robot
-        self.kin = KinematicController.from_robot(robot, cfg.swing_height_m, cfg.mpc.delta_s)
+        self.kin = KinematicController.from_robot(robot, cfg.swing_height_m, cfg.mpc.delta_s,
+                                                  terrain=cfg.scenario.terrain)
         f0 = plan.footsteps[0]
         poses = initial_feet(plan, cfg.planner.foot_distance_m)
         start = self.kin.reset(left_sole=poses["left"], right_sole=poses["right"],
@@ -120,7 +121,7 @@ class PybulletPhysicsPlant:
     def step(self, out: MpcOutput, chain) -> None:
         nxt = None
         rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
-        if out.next_footstep_index in rows:
+        if out.next_footstep_index in rows and out.next_footstep_index < len(chain.plan.footsteps):
             r = rows[out.next_footstep_index]
             slope = chain.plan.footsteps[out.next_footstep_index].slope_rad
             nxt = (r[0], r[1], r[2], r[3], slope)

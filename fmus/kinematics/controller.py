@@ -3,9 +3,10 @@
 Feet on the ground stay at their landed poses; a foot in the air follows a swing
 trajectory (``swing``) from its lift-off pose to its landing footstep, re-planned
 C2 whenever the MPC adapts that footstep. Which foot swings and when follows the
-plan's timing (``schedule``). The torso is kept upright with the mean yaw of the
-feet, the joints are pulled toward the initial posture in the null space of the
-tasks, and a few IK iterations (``ik``) per tick give the joint targets.
+plan's timing (``schedule``). The torso (and the waist, when given a waist frame)
+is kept upright with the mean yaw of the feet, the joints are pulled toward the
+initial posture in the null space of the tasks, and a few IK iterations (``ik``)
+per tick give the joint targets.
 """
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ import pinocchio as pin
 
 from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Plan
+from ismpc.fmus.common.terrain import Terrain
+from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
@@ -77,6 +80,23 @@ def foot_twist(pose: FootPose, velocity: np.ndarray) -> np.ndarray:
 
 
 RESET_TOLERANCE = 1e-7   # m and rad: the IK converges this far on reset
+# A swing foot yields to the CoM where both cannot be reached (a rear foot lifting behind the
+# body meets the hip and ankle limits first): its task weight is scaled by SWING_WEIGHT_MIN
+# until SWING_YIELD_UNTIL of the swing, then rises smoothly to 1 at SWING_FIRM_FROM, so that
+# it lands exactly where planned.
+SWING_WEIGHT_MIN = 0.05
+SWING_YIELD_UNTIL = 0.4
+SWING_FIRM_FROM = 0.8
+
+
+def swing_weight(t_s: float, swing: SwingTrajectory) -> float:
+    """Scale of a swing foot's IK weight at t_s (1 on the ground)."""
+    duration_s = swing.touchdown_s - swing.liftoff_s
+    if duration_s <= 0.0:
+        return 1.0
+    u = ((t_s - swing.liftoff_s) / duration_s - SWING_YIELD_UNTIL) / (SWING_FIRM_FROM - SWING_YIELD_UNTIL)
+    u = min(max(u, 0.0), 1.0)
+    return SWING_WEIGHT_MIN + (1.0 - SWING_WEIGHT_MIN) * u * u * (3.0 - 2.0 * u)
 
 
 class KinematicController:
@@ -90,25 +110,33 @@ class KinematicController:
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
                  initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
                  weights: IkWeights = IkWeights(), iterations_per_tick: int = 4,
-                 tolerance_m: float = 1e-5) -> None:
+                 tolerance_m: float = 1e-5, waist_frame: str | None = None,
+                 clearance: SoleClearance | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
             raise ConfigError(f"swing_height_m = {swing_height_m} m: give an apex height >= 0")
         self.ik = WholeBodyIk.from_urdf(robot_urdf_path, left_sole_frame, right_sole_frame, torso_frame,
-                                        weights=weights)
+                                        weights=weights, waist_frame=waist_frame)
         self.ik.reference_posture_rad = np.clip(self.ik.posture_vector(initial_posture_rad),
                                                 self.ik.lower_rad, self.ik.upper_rad)
         self.delta_s = delta_s
         self.swing_height_m = swing_height_m
+        self.clearance = clearance
         self.iterations_per_tick = iterations_per_tick
         self.tolerance_m = tolerance_m
         self.state: ControllerState | None = None
 
     @classmethod
-    def from_robot(cls, spec, swing_height_m: float, delta_s: float | None = None, **kwargs) -> KinematicController:
-        """Controller for an ``ismpc.robots.RobotSpec`` (delta_s defaults to its MPC period)."""
+    def from_robot(cls, spec, swing_height_m: float, delta_s: float | None = None,
+                   terrain: Terrain | None = None, **kwargs) -> KinematicController:
+        """Controller for an ``ismpc.robots.RobotSpec`` (delta_s defaults to its MPC period); the
+        waist (the spec's base link) is kept upright beside the torso unless waist_frame=None
+        is given. With the terrain, swing feet pass risers above the higher tread."""
         delta_s = float(spec.mpc["delta_s"]) if delta_s is None else delta_s
+        kwargs.setdefault("waist_frame", spec.base_link)
+        if terrain is not None:
+            kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
         return cls(str(spec.urdf_path), spec.left_sole_frame, spec.right_sole_frame, spec.torso_link,
                    spec.initial_posture_rad, delta_s, swing_height_m, **kwargs)
 
@@ -181,7 +209,7 @@ class KinematicController:
         schedule = gait_schedule(plan, t_s)
         if next_footstep is not None and not isinstance(next_footstep, FootPose):
             next_footstep = FootPose(*(float(v) for v in next_footstep))
-        poses, twists = {}, {}
+        poses, twists, weights = {}, {}, {"left": 1.0, "right": 1.0}
         for side in ("left", "right"):
             foot = self.state.feet[side]
             wanted = schedule.foot(side)
@@ -192,23 +220,26 @@ class KinematicController:
                     # (a foot at rest cannot already be part-way along its swing)
                     liftoff_s = wanted.liftoff_s if t_s - wanted.liftoff_s <= self.delta_s else t_s
                     liftoff_s = min(liftoff_s, t_s)
-                    foot.swing = plan_swing(foot.pose, target, liftoff_s, wanted.touchdown_s, self.swing_height_m)
+                    foot.swing = plan_swing(foot.pose, target, liftoff_s, wanted.touchdown_s, self.swing_height_m,
+                                            self.clearance)
                     foot.on_ground = False
                 elif foot.swing.target != target or abs(foot.swing.touchdown_s - wanted.touchdown_s) > 1e-9:
                     foot.swing = retarget_swing(foot.swing, t_s, target, wanted.touchdown_s)
                 sample = foot.swing.sample(t_s)
                 poses[side], twists[side] = sample.pose, foot_twist(sample.pose, sample.velocity)
+                weights[side] = swing_weight(t_s, foot.swing)
             else:
                 if not foot.on_ground:
                     # landing: stay where the swing put the foot (its target once touchdown has come)
                     foot.pose, foot.swing, foot.on_ground = foot.swing.sample(t_s).pose, None, True
                 poses[side], twists[side] = foot.pose, np.zeros(6)
-        targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"])
+        targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
+                                weights["left"], weights["right"])
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
                                tolerance_m=self.tolerance_m, tolerance_rad=self.tolerance_m)
         self.state.q, self.state.t_s = result.q, t_s
         v = self.ik.velocities(result.kinematics, np.asarray(com_ref_velocity_mps, dtype=float),
-                               twists["left"], twists["right"])
+                               twists["left"], twists["right"], weights["left"], weights["right"])
         agrees = phase is None or (
             phase.phase == schedule.phase
             and (phase.support == schedule.support or schedule.support == "none")
@@ -224,9 +255,11 @@ class KinematicController:
         step = plan.footsteps[index]
         return FootPose(step.x_m, step.y_m, step.z_m, step.yaw_rad, step.slope_rad)
 
-    def _targets(self, com_m: np.ndarray, left: FootPose, right: FootPose) -> IkTargets:
+    def _targets(self, com_m: np.ndarray, left: FootPose, right: FootPose, left_weight: float = 1.0,
+                 right_weight: float = 1.0) -> IkTargets:
         torso = sole_rotation(_mean_angle(left.yaw_rad, right.yaw_rad), 0.0)
-        return IkTargets(com_m, foot_se3(left), foot_se3(right), torso)
+        return IkTargets(com_m, foot_se3(left), foot_se3(right), torso, left_weight=left_weight,
+                         right_weight=right_weight)
 
     def _output(self, result, v: np.ndarray, left: FootPose, right: FootPose, agrees: bool) -> ControllerOutput:
         feet = self.state.feet

@@ -1,7 +1,7 @@
 """Whole-body differential inverse kinematics on a floating-base Pinocchio model.
 
 Tasks (world frame): CoM position (3), left and right sole poses (6 each), torso
-orientation (3) and a posture term (actuated joints toward a reference posture).
+orientation (3), optionally the waist (base link) orientation (3), and a posture term (actuated joints toward a reference posture).
 Each Gauss-Newton step solves
 
     min_dq  sum_i w_i |J_i dq - e_i|^2 + w_posture |dq - N p|^2 + lambda |dq|^2
@@ -43,7 +43,7 @@ class WholeBodyIk:
 
     def __init__(self, model: pin.Model, left_sole_frame: str, right_sole_frame: str,
                  torso_frame: str, reference_posture_rad: np.ndarray | None = None,
-                 weights: IkWeights = IkWeights()) -> None:
+                 weights: IkWeights = IkWeights(), waist_frame: str | None = None) -> None:
         if model.joints[1].shortname() != "JointModelFreeFlyer":
             raise ConfigError("the IK model needs a free-flyer root: build it with "
                               "pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())")
@@ -51,7 +51,10 @@ class WholeBodyIk:
         self.data = model.createData()
         self.weights = weights
         self._frames = {}
-        for role, name in (("left", left_sole_frame), ("right", right_sole_frame), ("torso", torso_frame)):
+        roles = [("left", left_sole_frame), ("right", right_sole_frame), ("torso", torso_frame)]
+        if waist_frame is not None:
+            roles.append(("waist", waist_frame))
+        for role, name in roles:
             if not model.existFrame(name):
                 known = ", ".join(f.name for f in model.frames if f.name.endswith(("sole", "torso")))
                 raise ConfigError(f"frame {name!r} ({role}) is not in the model; frames that look "
@@ -120,8 +123,11 @@ class WholeBodyIk:
         left, j_left = frame("left")
         right, j_right = frame("right")
         torso, j_torso = frame("torso")
+        waist, j_waist = frame("waist") if "waist" in self._frames else (None, None)
         return TaskKinematics(com, com_jac, left, j_left, right, j_right, torso.rotation.copy(),
-                              None if j_torso is None else j_torso[3:])
+                              None if j_torso is None else j_torso[3:],
+                              None if waist is None else waist.rotation.copy(),
+                              None if j_waist is None else j_waist[3:])
 
     def errors(self, q: np.ndarray, targets: IkTargets, kin: TaskKinematics | None = None) -> TaskErrors:
         kin = self.kinematics(q, jacobians=False) if kin is None else kin
@@ -134,6 +140,7 @@ class WholeBodyIk:
             right_sole_rad=float(np.linalg.norm(e["right"][3:])),
             torso_rad=float(np.linalg.norm(e["torso"])),
             posture_rad=float(np.linalg.norm(e["posture"])),
+            waist_rad=float(np.linalg.norm(e["waist"])) if "waist" in e else 0.0,
         )
 
     def _residuals(self, q: np.ndarray, kin: TaskKinematics, targets: IkTargets) -> dict[str, np.ndarray]:
@@ -142,13 +149,18 @@ class WholeBodyIk:
             return np.concatenate([target.translation - current.translation, rotation])
 
         posture = self.reference_posture_rad if targets.posture_rad is None else targets.posture_rad
-        return {
+        residuals = {
             "com": np.asarray(targets.com_position_m, dtype=float) - kin.com_m,
             "left": pose_error(kin.left_sole, targets.left_sole_in_world),
             "right": pose_error(kin.right_sole, targets.right_sole_in_world),
             "torso": pin.log3(np.asarray(targets.torso_rotation_in_world) @ kin.torso_rotation.T),
             "posture": np.asarray(posture, dtype=float) - q[7:],
         }
+        if kin.waist_rotation is not None:
+            waist = targets.torso_rotation_in_world if targets.waist_rotation_in_world is None \
+                else targets.waist_rotation_in_world
+            residuals["waist"] = pin.log3(np.asarray(waist) @ kin.waist_rotation.T)
+        return residuals
 
     # solving ---------------------------------------------------------------------------
     def step(self, q: np.ndarray, targets: IkTargets, kin: TaskKinematics | None = None) -> np.ndarray:
@@ -160,8 +172,8 @@ class WholeBodyIk:
         kin = self.kinematics(q) if kin is None or kin.com_jacobian is None else kin
         e = self._residuals(q, kin, targets)
         jac = self._stacked_jacobian(kin)
-        err = np.concatenate([e["com"], e["left"], e["right"], e["torso"]])
-        row_w = self._row_weights
+        err = np.concatenate([e["com"], e["left"], e["right"], e["torso"]] + ([e["waist"]] if "waist" in e else []))
+        row_w = self.row_weights(targets.left_weight, targets.right_weight)
         # posture error projected on the null space of the tasks: N p = p - J^+ J p
         posture = np.concatenate([np.zeros(6), e["posture"]])
         jjt = jac @ jac.T + 1e-9 * np.eye(jac.shape[0])
@@ -220,29 +232,35 @@ class WholeBodyIk:
         return IkResult(q, errors, iterations, self._within(errors, tolerance_m, tolerance_rad), kin)
 
     def velocities(self, kin: TaskKinematics, com_velocity_mps: np.ndarray, left_sole_twist: np.ndarray,
-                   right_sole_twist: np.ndarray) -> np.ndarray:
-        """Generalised velocity (nv) realising the task velocities (torso angular velocity zero).
+                   right_sole_twist: np.ndarray, left_weight: float = 1.0, right_weight: float = 1.0) -> np.ndarray:
+        """Generalised velocity (nv) realising the task velocities (torso and waist angular velocity zero).
 
         Twists are (linear m/s, angular rad/s) in world axes; weighted damped least squares with
         the IK weights, no limits (a feed-forward for joint servos).
         """
         w = self.weights
         jac = self._stacked_jacobian(kin)
-        rhs = np.concatenate([com_velocity_mps, left_sole_twist, right_sole_twist, np.zeros(3)])
-        row_w = self._row_weights
+        rhs = np.concatenate([com_velocity_mps, left_sole_twist, right_sole_twist, np.zeros(3)]
+                             + ([np.zeros(3)] if kin.waist_jacobian is not None else []))
+        row_w = self.row_weights(left_weight, right_weight)
         hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(self.model.nv)
         return np.linalg.solve(hessian, jac.T @ (row_w * rhs))
 
-    @property
-    def _row_weights(self) -> np.ndarray:
+    def row_weights(self, left_scale: float = 1.0, right_scale: float = 1.0) -> np.ndarray:
+        """Weight of each task row; the sole rows scaled by left_scale and right_scale."""
         w = self.weights
         foot_w = [w.foot_position] * 3 + [w.foot_rotation] * 3
-        return np.array([w.com] * 3 + foot_w + foot_w + [w.torso] * 3)
+        waist_w = [w.waist] * 3 if "waist" in self._frames else []
+        return np.array([w.com] * 3 + [left_scale * v for v in foot_w] + [right_scale * v for v in foot_w]
+                        + [w.torso] * 3 + waist_w)
 
     @staticmethod
     def _stacked_jacobian(kin: TaskKinematics) -> np.ndarray:
-        """Task rows: CoM (3), left sole (6), right sole (6), torso (3)."""
-        return np.vstack([kin.com_jacobian, kin.left_sole_jacobian, kin.right_sole_jacobian, kin.torso_jacobian])
+        """Task rows: CoM (3), left sole (6), right sole (6), torso (3), waist (3, if any)."""
+        rows = [kin.com_jacobian, kin.left_sole_jacobian, kin.right_sole_jacobian, kin.torso_jacobian]
+        if kin.waist_jacobian is not None:
+            rows.append(kin.waist_jacobian)
+        return np.vstack(rows)
 
     @staticmethod
     def _within(errors: TaskErrors, tolerance_m: float, tolerance_rad: float) -> bool:

@@ -19,6 +19,7 @@ class IkWeights:
     foot_position: float = 10.0
     foot_rotation: float = 1.0
     torso: float = 0.1
+    waist: float = 0.1          # base (waist) link orientation, when the IK has a waist frame
     posture: float = 1e-4       # null-space pull toward the reference posture; also regularises dq
     damping: float = 1e-6       # constant Levenberg-Marquardt damping
     error_damping: float = 1.0  # adds error_damping * (1/2) e^T W e to the damping (Sugihara 2011)
@@ -34,6 +35,9 @@ class IkTargets:
     right_sole_in_world: pin.SE3
     torso_rotation_in_world: np.ndarray
     posture_rad: np.ndarray | None = None   # actuated joints, solver order; None: solver's reference
+    waist_rotation_in_world: np.ndarray | None = None   # None: the torso's target rotation
+    left_weight: float = 1.0     # scale of the left sole task weights (a swing foot may yield)
+    right_weight: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -47,6 +51,7 @@ class TaskErrors:
     right_sole_rad: float
     torso_rad: float
     posture_rad: float
+    waist_rad: float = 0.0
 
     @property
     def max_position_m(self) -> float:
@@ -54,7 +59,7 @@ class TaskErrors:
 
     @property
     def max_rotation_rad(self) -> float:
-        return max(self.left_sole_rad, self.right_sole_rad, self.torso_rad)
+        return max(self.left_sole_rad, self.right_sole_rad, self.torso_rad, self.waist_rad)
 
 
 @dataclass(frozen=True)
@@ -69,6 +74,8 @@ class TaskKinematics:
     right_sole_jacobian: np.ndarray
     torso_rotation: np.ndarray
     torso_jacobian: np.ndarray        # 3 x nv angular (world)
+    waist_rotation: np.ndarray | None = None   # base link; None when the IK has no waist task
+    waist_jacobian: np.ndarray | None = None   # 3 x nv angular (world)
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,11 @@ touchdown can then dip below the target height before landing (the plan's
 timing of the current step is not expected to change that late).
 Endpoints that follow the adapted footsteps as in Scianca et al. (2017), cited by
 the paper's footnote 4.
+
+With a ``SoleClearance`` (the terrain under the sole), the horizontal motion (x, y,
+yaw, slope) is confined to the part of the swing that lets the sole pass a riser
+above the higher tread: it starts later when stepping up close to a riser, ends
+earlier when stepping down; on level ground, or without one, it spans the swing.
 """
 from __future__ import annotations
 
@@ -29,6 +34,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ismpc.fmus.common.errors import PlanError
+from ismpc.fmus.kinematics.clearance import SoleClearance
 
 # Below this remaining time a retarget cannot be followed smoothly: the trajectory
 # jumps to the new target (the MPC's swing foot constraint, eq. (16), keeps such
@@ -132,6 +138,9 @@ class SwingTrajectory:
     axes: tuple[Quintic, ...]   # x, y, yaw, slope over the remaining swing
     rise: Quintic               # z up to the apex (constant at apex_z_m after apex_s)
     fall: Quintic               # z from the apex to the target
+    move_start_s: float = -math.inf   # horizontal motion window (see the module docstring)
+    move_end_s: float = math.inf
+    clearance: SoleClearance | None = None
 
     def sample(self, t_s: float) -> SwingSample:
         """Pose, velocity and acceleration at t_s (held at the ends outside the swing)."""
@@ -151,8 +160,9 @@ def _unwrap_near(angle_rad: float, reference_rad: float) -> float:
 
 
 def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_s: float,
-               apex_height_m: float) -> SwingTrajectory:
-    """Swing from a foot at rest on the ground at liftoff_s to target at touchdown_s."""
+               apex_height_m: float, clearance: SoleClearance | None = None) -> SwingTrajectory:
+    """Swing from a foot at rest on the ground at liftoff_s to target at touchdown_s
+    (clearance: the terrain under the sole, to pass risers; None: level ground assumed)."""
     if not touchdown_s >= liftoff_s:
         raise PlanError(f"swing touchdown at {touchdown_s:.4f} s precedes lift-off at {liftoff_s:.4f} s: "
                         "the plan's step timing must increase")
@@ -163,7 +173,7 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
         liftoff_s=liftoff_s, apex_s=0.5 * (liftoff_s + touchdown_s), touchdown_s=touchdown_s,
         apex_height_m=apex_height_m, liftoff_z_m=liftoff.z_m, apex_z_m=liftoff.z_m, target=liftoff,
         axes=(), rise=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
-        fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
+        fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)), clearance=clearance,
     )
     return _replan(trajectory, liftoff_s, liftoff.as_array(), rest, rest, target, touchdown_s,
                    liftoff.z_m)
@@ -187,8 +197,6 @@ def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity:
         hold = tuple(quintic(t_s, t_s, (0, 0, 0), (g, 0, 0)) for g in goal)
         return replace(trajectory, apex_s=t_s, touchdown_s=max(touchdown_s, t_s), target=target,
                        axes=(hold[0], hold[1], hold[3], hold[4]), rise=hold[2], fall=hold[2])
-    axes = tuple(quintic(t_s, touchdown_s, (pose[i], velocity[i], acceleration[i]), (goal[i], 0, 0))
-                 for i in (0, 1, 3, 4))
     apex_z_m = max(liftoff_ground_z_m, goal[2]) + trajectory.apex_height_m
     # Never lower an apex still ahead: the re-planned rise is then the old one plus a monotone
     # correction, so it cannot overshoot, and the clearance planned at lift-off is kept.
@@ -204,5 +212,20 @@ def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity:
     else:
         rise = quintic(t_s, t_s, (0, 0, 0), (pose[2], 0, 0))
         fall = quintic(t_s, touchdown_s, z_state, (goal[2], 0, 0))
+    move_start_s, move_end_s = t_s, touchdown_s
+    if trajectory.clearance is not None:
+        def z_at(times: np.ndarray) -> np.ndarray:
+            return np.array([(rise if t < apex_s else fall).sample(t)[0] for t in times])
+
+        move_start_s, move_end_s = trajectory.clearance.move_window(
+            t_s, touchdown_s, pose[[0, 1, 3]], goal[[0, 1, 3]], liftoff_ground_z_m, z_at)
+        if np.any(np.abs(velocity[[0, 1, 3, 4]]) > 1e-9):
+            move_start_s = t_s      # already moving: keep going (C2), only the end may come earlier
+    if move_start_s > t_s:      # at rest horizontally until the window opens
+        axes = tuple(quintic(move_start_s, move_end_s, (pose[i], 0, 0), (goal[i], 0, 0)) for i in (0, 1, 3, 4))
+    else:
+        axes = tuple(quintic(t_s, move_end_s, (pose[i], velocity[i], acceleration[i]), (goal[i], 0, 0))
+                     for i in (0, 1, 3, 4))
     return replace(trajectory, apex_s=apex_s, touchdown_s=touchdown_s, apex_z_m=apex_z_m,
-                   target=target, axes=axes, rise=rise, fall=fall)
+                   target=target, axes=axes, rise=rise, fall=fall, move_start_s=move_start_s,
+                   move_end_s=move_end_s)
