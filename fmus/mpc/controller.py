@@ -8,7 +8,6 @@ import numpy as np
 
 from ..common.plan import Plan
 from .boxqp import solve_box_qp
-from .dynamics import interval_matrices
 from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
 from .qp import Solution, make_backend
@@ -118,12 +117,12 @@ class IsMpc:
         zx, zy = x_sol[0], x_sol[n1]
         support0 = tl.phase[0] != FLIGHT
         lam0 = vpred.lambda_1ps2[0]
-        phi, B, D = interval_matrices(np.array([lam0]), p.delta_s)
+        phi0, b0, d0 = hp.first_interval
         g_tan = np.array([-g * np.sin(tl.slope_rad[0]), 0.0])
         nxt_xy = np.empty(2)
         nxt_v = np.empty(2)
         for k, (x, v, zmp) in enumerate(((pos[0], vel[0], zx), (pos[1], vel[1], zy))):
-            s = phi[0] @ np.array([x, v]) + B[0] * zmp + D[0] * g_tan[k]
+            s = phi0 @ np.array([x, v]) + b0 * zmp + d0 * g_tan[k]
             nxt_xy[k], nxt_v[k] = s
         acc_xy = lam0 * (pos[:2] - np.array([zx, zy])) + g_tan
         a_z = g * w[0] - self.vmodel.gravity_normal(tl)[0]

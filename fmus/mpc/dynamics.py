@@ -57,19 +57,20 @@ def stability_row(phi: np.ndarray, b: np.ndarray, d: np.ndarray, omega_lip: floa
     The product Phi(t_{k+C}, t_{k+i+1}) multiplies the input of interval i.
     """
     n = phi.shape[0]
-    # backward products after[i] = G Phi_{C-1} ... Phi_{i+1}, in plain floats: a numpy call
-    # per 2x2 product would cost more than the arithmetic
-    p00, p01, p10, p11 = (phi[:, 0, 0].tolist(), phi[:, 0, 1].tolist(),
-                          phi[:, 1, 0].tolist(), phi[:, 1, 1].tolist())
-    after = [None] * n
-    a0, a1 = 1.0, 1.0 / omega_lip
-    for i in range(n - 1, -1, -1):
-        after[i] = (a0, a1)
-        a0, a1 = a0 * p00[i] + a1 * p10[i], a0 * p01[i] + a1 * p11[i]
-    after_arr = np.array(after)
-    c_state = np.array([a0, a1])  # G Phi(t_{k+C}, t_k)
-    c_zmp = np.einsum("ij,ij->i", after_arr, b)
-    c_dist = np.einsum("ij,ij->i", after_arr, d)
+    # suffix products T_i = Phi_{n-1} ... Phi_i by a log-depth scan (7 batched 2x2 products
+    # for n = 70 instead of n sequential ones)
+    T = phi.copy()
+    span = 1
+    while span < n:
+        T[:-span] = T[span:] @ T[:-span]
+        span *= 2
+    g_row = np.array([1.0, 1.0 / omega_lip])
+    after = np.empty((n, 2))
+    after[:-1] = g_row @ T[1:]      # G Phi(t_{k+C}, t_{k+i+1})
+    after[-1] = g_row
+    c_state = g_row @ T[0]          # G Phi(t_{k+C}, t_k)
+    c_zmp = np.einsum("ij,ij->i", after, b)
+    c_dist = np.einsum("ij,ij->i", after, d)
     return c_zmp, c_state, c_dist
 
 

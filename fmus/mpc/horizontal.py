@@ -63,6 +63,7 @@ class HorizontalProblem:
     fvars: FootstepVars
     coupled: bool             # False: x and y share no row (yaw zero everywhere)
     omega_lip: float
+    first_interval: tuple     # (Phi, B, D) of the interval [t_k, t_k + delta], for the prediction
 
 
 def _rot_rows(yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -211,7 +212,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
                                 C=np.vstack([M, Cb[rk, sl], Ck[rk, sl]]),
                                 l=np.concatenate([lz, lb[rk], lk[rk]]),
                                 u=np.concatenate([uz, ub[rk], uk[rk]])))
-        return HorizontalProblem(None, tuple(axes), fv, False, omega)
+        return HorizontalProblem(None, tuple(axes), fv, False, omega, (phi[0], B[0], D[0]))
     cz, sz = np.cos(tl.yaw_rad[:C]), np.sin(tl.yaw_rad[:C])
     Cz = np.block([[cz[:, None] * M, sz[:, None] * M], [-sz[:, None] * M, cz[:, None] * M]])
     shift = np.concatenate([cz * c_xy[:C, 0] + sz * c_xy[:C, 1], -sz * c_xy[:C, 0] + cz * c_xy[:C, 1]])
@@ -223,7 +224,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     problem = Problem(H=H, g=np.concatenate(qs), A=A, b=b, C=np.vstack([Cz, Cb, Ck]),
                       l=np.concatenate([np.where(active, shift - halves, -INF), lb, lk]),
                       u=np.concatenate([np.where(active, shift + halves, INF), ub, uk]))
-    return HorizontalProblem(problem, None, fv, True, omega)
+    return HorizontalProblem(problem, None, fv, True, omega, (phi[0], B[0], D[0]))
 
 
 def _liftoff_s(steps, j: int) -> float:
