@@ -15,6 +15,22 @@ and the simulated time. How the planner's inputs reproduce the in-process
 replanning: ismpc.orchestrator.cosim_plan.
 
 fmu_dir None: the three FMUs are built once per process into a temporary folder.
+
+Agreement with InProcessChain (same scenario, same plant): the CoM trajectory,
+ZMP, forces and footsteps are the same to rounding (1e-15 m seen over 12-18 s
+of walking, stairs, pushes, explicit footstep lists, running at a constant
+command), with two exceptions that come from the in-process planner, not from
+the co-simulation: (1) PlannerStage plans with the scenario's whole command
+schedule, so a command change shapes the plan up to a preview horizon before
+it happens, whereas planner.fmu knows the commands received so far (a causal
+PlannerStage that also replans at a command change agrees with FmuChain);
+(2) under an overhang planner.fmu replans from the footsteps on the ground
+only, so the reference CoM height of the steps after the overhang no longer
+sees the overhang steps behind and rises one step earlier than in-process.
+The `replanned` flag comes one tick after InProcessChain's: the window changes
+at the tick after a touchdown (in-process: the plan for that tick is made at
+the touchdown tick). Settings no FMI parameter carries (for example
+planner.foot_distance_m) are refused with a ConfigError (cosim_params).
 """
 from __future__ import annotations
 
@@ -82,9 +98,17 @@ class MpcView:
 
 
 class FmuChain:
-    """The planner, MPC and (with kinematics=True) kinematics FMUs, co-simulated."""
+    """The planner, MPC and (with kinematics=True) kinematics FMUs, co-simulated.
 
-    def __init__(self, cfg: RunConfig, fmu_dir: str | Path | None = None, kinematics: bool = True) -> None:
+    cfg: the resolved run (its settings must fit the FMUs' parameters, else ConfigError);
+    fmu_dir: folder with planner.fmu, mpc.fmu, kinematics.fmu (None: built once per process);
+    kinematics: load kinematics.fmu for joint_targets() (the physics plant); False for the
+    point-mass plant. The FMUs are instantiated, parameterised and initialised here; close()
+    frees them (or use the chain as a context manager).
+    """
+
+    def __init__(self, cfg: RunConfig, fmu_dir: str | Path | None = None,
+                 kinematics: bool = True) -> None:
         check_fmu_parameters(cfg)
         self.cfg = cfg
         self.delta_s = float(cfg.mpc.delta_s)
@@ -98,9 +122,9 @@ class FmuChain:
         try:
             for kind in kinds:
                 self.fmus[kind] = FmuInstance(kind, folder / f"{kind}.fmu")
-            wiring = check_wiring(chain_wiring(kinematics),
-                                  {k: f.model_description for k, f in self.fmus.items()})
-            self.bus = Bus(wiring, self.fmus, chain_wiring(kinematics).host_ports)
+            table = chain_wiring(kinematics)
+            wiring = check_wiring(table, {k: f.model_description for k, f in self.fmus.items()})
+            self.bus = Bus(wiring, self.fmus, table.host_ports)
             self._initialise(wiring)
         except BaseException:
             self.close()
@@ -150,8 +174,12 @@ class FmuChain:
         ticked on; MpcOutput footstep indices refer to it."""
         return self._plan
 
-    def tick(self, t_s: float, com: ComState, swing_foot_xy: np.ndarray | None = None) -> tuple[MpcOutput, bool]:
-        """Planner then MPC at the communication point t_s (s); the CoM state at t_s."""
+    def tick(self, t_s: float, com: ComState,
+             swing_foot_xy: np.ndarray | None = None) -> tuple[MpcOutput, bool]:
+        """Planner then MPC at the communication point t_s (s), from the CoM state at t_s (the
+        MPC's use_measured_state input is true). Communication points are 0, delta, 2 delta, ...
+        replanned: the planner window changed other than by sliding on (a footstep moved to
+        where it landed, a new command), see cosim_plan.plan_changed."""
         if abs(t_s - self._t_next_s) > _EPS_S:
             raise CosimError(f"FmuChain.tick at t = {t_s:.6f} s: the next communication point is "
                              f"{self._t_next_s:.6f} s (fixed step {self.delta_s} s, from 0)")

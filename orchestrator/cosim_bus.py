@@ -46,7 +46,8 @@ class Bus:
                     self.index[c][n] = (t, sizes[t] + k)
                 sizes[t] += len(ns)
         self.data = {t: np.zeros(max(n, 1), dtype=_DTYPES[t]) for t, n in sizes.items()}
-        self._out = {c: {t: fmu.block(t, names[c][t]) for t in EXCHANGED_TYPES} for c, fmu in self.fmus.items()}
+        self._out = {c: {t: fmu.block(t, names[c][t]) for t in EXCHANGED_TYPES}
+                     for c, fmu in self.fmus.items()}
         self._in: dict[str, dict[str, tuple[IoBlock, np.ndarray]]] = {}
         targets: dict[str, dict[str, list[tuple[str, int]]]] = {}
         for link in wiring.links:

@@ -110,7 +110,8 @@ def mpc_output(t_s: float, v: Mapping[str, Any], plan_count: int) -> MpcOutput:
         footstep_indices=np.arange(plan_count), next_footstep_index=int(v["next_footstep_index"]),
         phase=PHASES[int(v["phase"])], support_side=SUPPORTS[int(v["support_side"])],
         phase_time_left_s=float(v["phase_time_left_s"]),
-        qp_z_status=QP_STATUS[int(v["qp_z_status"]) != 0], qp_xy_status=QP_STATUS[int(v["qp_xy_status"]) != 0],
+        qp_z_status=QP_STATUS[int(v["qp_z_status"]) != 0],
+        qp_xy_status=QP_STATUS[int(v["qp_xy_status"]) != 0],
         fallback=FALLBACKS[int(v["fallback_kind"])] if v["fallback_active"] else "",
         qp_z_ms=float(v["qp_z_ms"]), qp_xy_ms=float(v["qp_xy_ms"]), tick_ms=float(v["tick_ms"]),
         zmp_prediction_m=np.zeros((0, 2)), z_prediction_m=np.zeros(0))

@@ -4,7 +4,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from dataclasses import replace
+
 from ismpc.fmus.common.errors import ConfigError, IsmpcError
+from ismpc.fmus.common.plan import Plan
+from ismpc.fmus.planner import window
 from ismpc.fmus.fmi_kinematics_io import start_soles
 from ismpc.fmus.kinematics import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
@@ -13,6 +17,7 @@ from ismpc.orchestrator.chain import InProcessChain
 from ismpc.orchestrator.config import resolve
 from ismpc.orchestrator.cosim import CosimError, FmuChain, built_fmu_dir
 from ismpc.orchestrator.cosim_params import check_fmu_parameters
+from ismpc.orchestrator.cosim_plan import plan_changed
 from ismpc.orchestrator.cosim_slave import FmuInstance
 from ismpc.orchestrator.scenario import parse_scenario
 
@@ -20,7 +25,8 @@ DELTA_S = 0.01
 
 
 def _config(command: str, extra: str = ""):
-    return resolve(parse_scenario(f"name: cosim\nrobot: hrp4\nduration_s: 3.0\ncommand:\n  - {command}\n{extra}"))
+    text = f"name: cosim\nrobot: hrp4\nduration_s: 3.0\ncommand:\n  - {command}\n{extra}"
+    return resolve(parse_scenario(text))
 
 
 def _closed_loop(chain, cfg, seconds: float, each=None):
@@ -148,3 +154,19 @@ def test_settings_no_fmu_parameter_carries_are_refused_before_loading():
     with pytest.raises(IsmpcError):
         FmuChain(cfg, kinematics=False)
     check_fmu_parameters(_config("{t_s: 0.0, vx_mps: 0.3}", "planner:\n  T_bar_s: 0.8\n"))
+
+
+def test_a_replan_is_told_from_a_window_sliding_on():
+    cfg = _config("{t_s: 0.0, vx_mps: 0.3}")
+    plan = InProcessChain(cfg).plan
+    a, b = window(plan, 0.5, 1.8), window(plan, 1.5, 1.8)   # the support moved on one footstep
+    assert not plan_changed(a, b) and not plan_changed(a, a)
+    steps = list(b.footsteps)
+    steps[1] = replace(steps[1], y_m=steps[1].y_m + 1e-6)      # landed off its planned spot
+    assert plan_changed(a, Plan(tuple(steps)))
+    later = [replace(f, start_s=f.start_s + 0.01) for f in b.footsteps[2:]]
+    steps = [b.footsteps[0], replace(b.footsteps[1], single_support_s=b.footsteps[1].single_support_s + 0.01)]
+    assert plan_changed(a, Plan(tuple(steps + later)))           # a step lasts longer
+    stand = Plan((replace(plan.footsteps[0], single_support_s=5.0, transition_s=0.0),))
+    stretched = Plan((replace(stand.footsteps[0], single_support_s=7.0),))
+    assert not plan_changed(stand, stretched)                     # a final stand stretched on

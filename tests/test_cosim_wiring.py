@@ -97,7 +97,8 @@ def test_wrong_directions_and_double_feeds_are_named():
     twice = replace(table, connections=table.connections
                     + (Connection("mpc.com_ref_x_m", "kinematics.com_ref_y_m"),))
     assert "kinematics.com_ref_y_m is fed twice" in _problems(twice)
-    to_parameter = replace(table, connections=table.connections + (Connection("host.vx_mps", "planner.alpha"),))
+    to_parameter = replace(table, connections=table.connections
+                           + (Connection("host.vx_mps", "planner.alpha"),))
     assert "planner has no variable 'alpha'" in _problems(to_parameter)
     parameter = replace(table, connections=table.connections
                         + (Connection("host.vx_mps", "planner.window_horizon_s"),))
