@@ -25,6 +25,7 @@ With a ``SoleClearance`` (the terrain under the sole), the horizontal motion (x,
 yaw, slope) is confined to the part of the swing that lets the sole pass a riser
 above the higher tread: it starts later when stepping up close to a riser, ends
 earlier when stepping down; on level ground, or without one, it spans the swing.
+Near a riser the apex may come earlier than half-way when that widens the window.
 """
 from __future__ import annotations
 
@@ -40,6 +41,10 @@ from ismpc.fmus.kinematics.clearance import SoleClearance
 # jumps to the new target (the MPC's swing foot constraint, eq. (16), keeps such
 # late changes small).
 MIN_RETARGET_S = 1e-4
+# Near a riser the apex may come earlier than half-way (these parts of the swing are tried):
+# when that lets the horizontal motion start sooner, the forward swing is slower and gentler
+# on the stance foot, whose grip a fast swing of the other leg would break.
+EARLY_APEX_FRACTIONS = (0.4, 0.3)
 
 
 @dataclass(frozen=True)
@@ -175,8 +180,15 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
         axes=(), rise=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
         fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)), clearance=clearance,
     )
-    return _replan(trajectory, liftoff_s, liftoff.as_array(), rest, rest, target, touchdown_s,
-                   liftoff.z_m)
+    best = _replan(trajectory, liftoff_s, liftoff.as_array(), rest, rest, target, touchdown_s, liftoff.z_m)
+    if clearance is not None and not clearance.level:
+        duration_s = touchdown_s - liftoff_s
+        for fraction in EARLY_APEX_FRACTIONS:
+            early = _replan(replace(trajectory, apex_s=liftoff_s + fraction * duration_s), liftoff_s,
+                            liftoff.as_array(), rest, rest, target, touchdown_s, liftoff.z_m)
+            if early.move_end_s - early.move_start_s > best.move_end_s - best.move_start_s + 0.02 * duration_s:
+                best = early
+    return best
 
 
 def retarget_swing(trajectory: SwingTrajectory, t_s: float, target: FootPose,
