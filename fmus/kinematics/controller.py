@@ -80,19 +80,22 @@ def foot_twist(pose: FootPose, velocity: np.ndarray) -> np.ndarray:
 
 
 RESET_TOLERANCE = 1e-7   # m and rad: the IK converges this far on reset
-# A swing foot yields to the CoM where both cannot be reached (a rear foot lifting behind the
-# body meets the hip and ankle limits first): its task weight is scaled by SWING_WEIGHT_MIN
-# until SWING_YIELD_UNTIL of the swing, then rises smoothly to 1 at SWING_FIRM_FROM, so that
-# it lands exactly where planned.
+# A swing foot between treads of different heights yields to the CoM where both cannot be
+# reached (a rear foot lifting high behind the body meets the hip and ankle limits first): its
+# task weight is scaled by SWING_WEIGHT_MIN until SWING_YIELD_UNTIL of the swing, then rises
+# smoothly to 1 at SWING_FIRM_FROM, so that it lands exactly where planned. On level ground
+# (height change below SWING_LEVEL_M) it keeps its full weight: a crouch deeper than the legs
+# allow then costs CoM accuracy, not a stray swing foot.
 SWING_WEIGHT_MIN = 0.05
 SWING_YIELD_UNTIL = 0.4
 SWING_FIRM_FROM = 0.8
+SWING_LEVEL_M = 0.01
 
 
 def swing_weight(t_s: float, swing: SwingTrajectory) -> float:
     """Scale of a swing foot's IK weight at t_s (1 on the ground)."""
     duration_s = swing.touchdown_s - swing.liftoff_s
-    if duration_s <= 0.0:
+    if duration_s <= 0.0 or abs(swing.target.z_m - swing.liftoff_z_m) < SWING_LEVEL_M:
         return 1.0
     u = ((t_s - swing.liftoff_s) / duration_s - SWING_YIELD_UNTIL) / (SWING_FIRM_FROM - SWING_YIELD_UNTIL)
     u = min(max(u, 0.0), 1.0)

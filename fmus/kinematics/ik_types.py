@@ -19,7 +19,7 @@ class IkWeights:
     foot_position: float = 10.0
     foot_rotation: float = 1.0
     torso: float = 0.1
-    waist: float = 0.1          # base (waist) link orientation, when the IK has a waist frame
+    waist: float = 0.001        # base (waist) link orientation, when the IK has a waist frame
     posture: float = 1e-4       # null-space pull toward the reference posture; also regularises dq
     damping: float = 1e-6       # constant Levenberg-Marquardt damping
     error_damping: float = 1.0  # adds error_damping * (1/2) e^T W e to the damping (Sugihara 2011)
