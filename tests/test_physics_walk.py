@@ -124,33 +124,35 @@ def test_hrp4_walks_on_flat_ground_at_the_commanded_speed(tmp_path, monkeypatch)
     assert summary["metrics"]["qp_failures"] == 0
 
 
+# paper section 7.1: 0.15 m steps, 0.5 s single + 0.2 s double support, CoM height 0.70 m for four
+# footsteps, 0.77 m for four, then 0.02 m lower at each footstep down to 0.58 m
+HEIGHTS_M = [0.70] * 4 + [0.77] * 4 + [0.75, 0.73, 0.71, 0.69, 0.67, 0.65, 0.63, 0.61, 0.59] + [0.58] * 3
 VARIABLE_HEIGHT = """name: hrp4_variable_height
 robot: hrp4
-duration_s: 9.0
+duration_s: 16.0
 com_height_m: 0.70
 planner: {foot_distance_m: 0.18}
 mpc: {lateral_displacement_m: 0.18}
 footsteps:
 """ + "".join(
     f"  - {{x_m: {0.15 * (k + 1):.2f}, y_m: {0.09 if k % 2 == 0 else -0.09}, single_support_s: 0.5, "
-    f"transition_s: 0.2, mode: walk, com_height_m: {h}}}\n"
-    for k, h in enumerate((0.70, 0.70, 0.77, 0.77, 0.77, 0.73, 0.69, 0.65, 0.65, 0.65))) + """criteria:
+    f"transition_s: 0.2, mode: walk, com_height_m: {h}}}\n" for k, h in enumerate(HEIGHTS_M)) + """criteria:
   no_fall: true
-  min_progress_m: 1.3
+  min_progress_m: 2.7
   max_com_height_error_m: 0.03
 """
 
 
-def test_hrp4_follows_a_variable_com_height_while_walking(tmp_path, monkeypatch):
-    """Paper section 7.1 in short: 0.15 m steps, the CoM height 0.70 -> 0.77 -> 0.65 m."""
+def test_hrp4_follows_the_paper_variable_com_height_walk(tmp_path, monkeypatch):
+    """Paper section 7.1: the CoM rises to 0.77 m, then crouches to 0.58 m while walking."""
     summary, rec = _run(VARIABLE_HEIGHT, tmp_path, monkeypatch)
     assert summary["passed"], summary
     com, mpc = np.array(rec.com_m), np.array(rec.mpc_com_m)
     t = np.array(rec.t_s)
     assert np.max(np.abs(com[:, 2] - mpc[:, 2])) < 0.02
-    assert com[t > 3.0, 2].max() > 0.76               # it rose to the 0.77 m steps ...
-    assert com[-1, 2] == pytest.approx(0.65, abs=0.01)   # ... and crouched to 0.65 m at the end
-    assert com[-1, 0] == pytest.approx(1.5, abs=0.1)     # standing over the last footsteps
+    assert com[(t > 4.0) & (t < 8.0), 2].max() > 0.76      # it rose to the 0.77 m steps ...
+    assert com[-1, 2] == pytest.approx(0.58, abs=0.01)     # ... and walks crouched at 0.58 m
+    assert com[-1, 0] == pytest.approx(3.0, abs=0.1)       # standing over the last footsteps
     assert np.max(rec.landing_tilt_rad) < np.radians(2.0)
 
 
