@@ -26,13 +26,15 @@ _COMMON = ("fmus/common", "fmus/fmi_variables.py", "fmus/fmi_plan_codec.py",
 FMUS: dict[str, tuple[Bundle, str]] = {
     "planner": (Bundle("planner", "fmus/planner/fmu_adapter.py",
                        _COMMON + ("fmus/planner", "fmus/fmi_planner_io.py",
-                                  "fmus/fmi_terrain_codec.py", "robots")),
+                                  "fmus/fmi_planner_online.py", "fmus/fmi_terrain_codec.py",
+                                  "robots")),
                 "ismpc.fmus.fmi_planner_io:VARIABLES"),
     "mpc": (Bundle("mpc", "fmus/mpc/fmu_adapter.py",
                    _COMMON + ("fmus/mpc", "fmus/fmi_mpc_io.py", "robots")),
             "ismpc.fmus.fmi_mpc_io:VARIABLES"),
     "kinematics": (Bundle("kinematics", "fmus/kinematics/fmu_adapter.py",
-                          _COMMON + ("fmus/kinematics", "fmus/fmi_kinematics_io.py", "robots")),
+                          _COMMON + ("fmus/kinematics", "fmus/fmi_kinematics_io.py",
+                                     "fmus/fmi_terrain_codec.py", "robots")),
                    "ismpc.fmus.fmi_kinematics_io:VARIABLES"),
 }
 # third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)

@@ -14,6 +14,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ismpc.fmus.fmi_plan_codec import N_PLAN, plan_variables
+from ismpc.fmus.fmi_terrain_codec import terrain_from_text
 from ismpc.fmus.fmi_variables import FmiVar, check_unique
 from ismpc.fmus.kinematics.controller import ControllerOutput, KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
@@ -24,6 +25,10 @@ N_JOINTS = max(len(j) for j in JOINT_NAMES.values())
 PHASES = ("single", "double", "flight")
 SUPPORTS = ("both", "left", "right", "none")
 _AXES = ("x", "y", "z")
+# FootPose fields of a start sole: field, unit, description
+_POSE_FIELDS = (("x_m", "m", "x, world frame"), ("y_m", "m", "y, world frame"),
+                ("z_m", "m", "z (the ground under it)"), ("yaw_rad", "rad", "heading"),
+                ("slope_rad", "rad", "pitch of the ground under it, rising along +x"))
 
 
 def _joint_text(i: int) -> str:
@@ -39,9 +44,24 @@ PARAMETERS = (
            unit="m", start=0.08),
     FmiVar("iterations_per_tick", "Integer", "parameter", "at most this many IK iterations per step",
            start=4),
-    FmiVar("start_x_m", "Real", "parameter", "start feet midpoint x, world frame", unit="m", start=0.0),
-    FmiVar("start_y_m", "Real", "parameter", "start feet midpoint y, world frame", unit="m", start=0.0),
-    FmiVar("start_yaw_rad", "Real", "parameter", "start heading", unit="rad", start=0.0),
+    FmiVar("terrain", "String", "parameter", "terrain as YAML or JSON (the planner's terrain "
+           "parameter): swing feet pass its risers above the higher tread; empty: no clearance "
+           "from the terrain", start=""),
+    FmiVar("start_x_m", "Real", "parameter", "without use_start_pose: start feet midpoint x, world "
+           "frame", unit="m", start=0.0),
+    FmiVar("start_y_m", "Real", "parameter", "without use_start_pose: start feet midpoint y, world "
+           "frame", unit="m", start=0.0),
+    FmiVar("start_yaw_rad", "Real", "parameter", "without use_start_pose: start heading",
+           unit="rad", start=0.0),
+    FmiVar("use_start_pose", "Boolean", "parameter", "true: the robot starts standing on the "
+           "start_*_sole_* poses with its CoM at start_com_*; false: on the posture's own standing "
+           "feet moved to start_x_m, start_y_m, start_yaw_rad, CoM of the posture over them",
+           start=False),
+    *(FmiVar(f"start_{side}_sole_{field}", "Real", "parameter",
+             f"with use_start_pose: {side} sole at the start, {text}", unit=unit, start=0.0)
+      for side in ("left", "right") for field, unit, text in _POSE_FIELDS),
+    *(FmiVar(f"start_com_{a}_m", "Real", "parameter", f"with use_start_pose: CoM at the start, {a}, "
+             "world frame", unit="m", start=0.0) for a in _AXES),
 )
 
 INPUTS = (
@@ -88,19 +108,44 @@ VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
 
 
 def make_controller(values: Mapping[str, Any]) -> KinematicController:
-    """The controller of the robot parameter (ConfigError listing the robots)."""
+    """The controller of the robot parameter (ConfigError listing the robots), with the
+    terrain's riser clearance when the terrain parameter is given."""
     spec = load_robot(str(values["robot"]))
     delta = float(values["delta_s"]) if values["delta_s"] > 0 else None
-    return KinematicController.from_robot(spec, float(values["swing_height_m"]), delta,
+    text = str(values["terrain"])
+    terrain = terrain_from_text(text) if text.strip() else None
+    return KinematicController.from_robot(spec, float(values["swing_height_m"]), delta, terrain=terrain,
                                           iterations_per_tick=int(values["iterations_per_tick"]))
 
 
 def start_soles(ctrl: KinematicController, values: Mapping[str, Any]) -> tuple[FootPose, FootPose]:
-    """The controller's standing feet moved to the start pose (midpoint, heading)."""
+    """The sole poses the controller starts on: the start_*_sole_* parameters with
+    use_start_pose, else the controller's standing feet moved to the start pose (midpoint,
+    heading)."""
+    if values.get("use_start_pose", False):
+        return tuple(FootPose(*(float(values[f"start_{side}_sole_{f}"]) for f, _, _ in _POSE_FIELDS))
+                     for side in ("left", "right"))
     yaw, x0, y0 = float(values["start_yaw_rad"]), float(values["start_x_m"]), float(values["start_y_m"])
     c, s = np.cos(yaw), np.sin(yaw)
     return tuple(FootPose(x0 + c * f.x_m - s * f.y_m, y0 + s * f.x_m + c * f.y_m, f.z_m,
                           f.yaw_rad + yaw, f.slope_rad) for f in ctrl.standing_feet())
+
+
+def start_com(values: Mapping[str, Any]) -> np.ndarray | None:
+    """The CoM position the controller starts at (m) with use_start_pose, else None (the
+    posture's CoM over the feet midpoint)."""
+    if not values.get("use_start_pose", False):
+        return None
+    return np.array([values[f"start_com_{a}_m"] for a in _AXES], dtype=float)
+
+
+def start_pose_values(left: FootPose, right: FootPose, com_m) -> dict[str, Any]:
+    """Parameter values (use_start_pose and start_*) of a start on these soles, CoM at com_m (m)."""
+    values: dict[str, Any] = {"use_start_pose": True}
+    for side, pose in (("left", left), ("right", right)):
+        values.update({f"start_{side}_sole_{f}": float(getattr(pose, f)) for f, _, _ in _POSE_FIELDS})
+    values.update({f"start_com_{a}_m": float(com_m[i]) for i, a in enumerate(_AXES)})
+    return values
 
 
 def com_reference(values: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:

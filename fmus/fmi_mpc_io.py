@@ -28,17 +28,50 @@ def _xyz(prefix: str, suffix: str, causality: str, unit: str, text: str, start=N
             for a in _AXES]
 
 
+# one parameter per MpcParams field: field, FMI type, unit, description; a Real below 0 (delta_s:
+# not above 0), an Integer below 1 or an empty String means the robot's default
+SETTINGS = (
+    ("mass_kg", "Real", "kg", "total robot mass m"),
+    ("delta_s", "Real", "s", "MPC sampling time = communication step"),
+    ("control_horizon_s", "Real", "s", "control horizon T_c"),
+    ("preview_horizon_s", "Real", "s", "preview horizon T_p"),
+    ("f_min_N", "Real", "N", "minimum vertical force in support, eq. (9)"),
+    ("zmp_box_x_m", "Real", "m", "ZMP moving constraint region d_z,x, eq. (13)"),
+    ("zmp_box_y_m", "Real", "m", "ZMP moving constraint region d_z,y, eq. (13)"),
+    ("kin_box_x_m", "Real", "m", "kinematic admissible region d_a,x, eq. (15)"),
+    ("kin_box_y_m", "Real", "m", "kinematic admissible region d_a,y, eq. (15)"),
+    ("lateral_displacement_m", "Real", "m", "lateral displacement l between the feet, eq. (15)"),
+    ("alpha_z", "Real", "1", "QP-z weight on the CoM vertical velocity"),
+    ("beta_z", "Real", "1", "QP-z weight on the f_z increments (f_z in N)"),
+    ("alpha_xy", "Real", "1", "QP-xy weight on the ZMP increments"),
+    ("beta_xy", "Real", "1", "QP-xy weight on the footstep deviation from the plan"),
+    ("kin_sigma", "Real", "1", "sigma of the height-dependent kinematic box"),
+    ("kin_max_step_height_m", "Real", "m", "largest step height Delta z_f^max"),
+    ("swing_speed_max_mps", "Real", "m/s", "largest swing foot speed v_sw^max, eq. (16)"),
+    ("friction_coefficient", "Real", "1", "friction coefficient mu (f_min on tilted patches)"),
+    ("max_footsteps", "Integer", "", "adaptable footsteps F in the control horizon"),
+    ("solver", "String", "", "QP solver: proxqp (warm-started workspace) or any installed "
+     "qpsolvers name"),
+    ("gravity_mps2", "Real", "m/s2", "gravity acceleration"),
+)
+_UNSET = {"Real": -1.0, "Integer": 0, "String": ""}
+
+
+def _setting(name: str, typ: str, unit: str, text: str) -> FmiVar:
+    if name == "delta_s":
+        return FmiVar(name, typ, "parameter", f"{text}; <= 0: the robot's default (hrp4 0.01, "
+                      "op3 0.025)", unit=unit, start=0.0)
+    unset = {"Real": "< 0", "Integer": "< 1", "String": "empty"}[typ]
+    return FmiVar(name, typ, "parameter", f"{text}; {unset}: the robot's default", unit=unit,
+                  start=_UNSET[typ])
+
+
 PARAMETERS = (
     FmiVar("robot", "String", "parameter", "robot whose MPC parameters are used: hrp4 or op3",
            start="hrp4"),
-    FmiVar("delta_s", "Real", "parameter", "MPC sampling time = communication step; "
-           "<= 0: the robot's default (hrp4 0.01, op3 0.025)", unit="s", start=0.0),
-    FmiVar("f_min_N", "Real", "parameter", "minimum vertical force in support, eq. (9); "
-           "< 0: the robot's default (hrp4 114, op3 5)", unit="N", start=-1.0),
+    *(_setting(*setting) for setting in SETTINGS),
     FmiVar("footstep_adaptation", "Boolean", "parameter",
            "true: QP-xy adapts the footsteps; false: footsteps pinned to the plan", start=True),
-    FmiVar("solver", "String", "parameter",
-           "QP solver: proxqp (warm-started workspace) or any installed qpsolvers name", start="proxqp"),
 )
 
 INPUTS = (
@@ -104,13 +137,19 @@ VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
 
 
 def mpc_params(values: Mapping[str, Any]) -> MpcParams:
-    """The robot's MPC parameters (robots/<robot>/robot.yaml) with the FMI overrides applied."""
-    overrides: dict[str, Any] = {"footstep_adaptation": bool(values["footstep_adaptation"]),
-                                 "solver": str(values["solver"]) or "proxqp"}
-    if values["delta_s"] > 0:
-        overrides["delta_s"] = float(values["delta_s"])
-    if values["f_min_N"] >= 0:
-        overrides["f_min_N"] = float(values["f_min_N"])
+    """The robot's MPC parameters (robots/<robot>/robot.yaml) with the FMI parameters given
+    (see SETTINGS for the values that mean the default) applied."""
+    overrides: dict[str, Any] = {"footstep_adaptation": bool(values["footstep_adaptation"])}
+    for name, typ, _, _ in SETTINGS:
+        value = values[name]
+        if typ == "String":
+            given = value != ""
+        elif typ == "Integer":
+            given = value >= 1
+        else:
+            given = value > 0 if name == "delta_s" else value >= 0
+        if given:
+            overrides[name] = value
     return load_robot(str(values["robot"])).mpc_params().with_overrides(overrides)
 
 

@@ -20,15 +20,37 @@ from ismpc.robots import load_robot
 
 WINDOW_MARGIN_S = 0.2   # planner preview beyond the window, covers the communication step
 _FACTORIES = {"hrp4": hrp4_planner_params, "op3": op3_planner_params}
-# overridable planner parameters: name, unit, description
-TUNABLE = (
-    ("alpha", "m/s", "alpha of section 6 (Delta L = alpha Delta T)"),
-    ("T_bar_s", "s", "cruise step duration T_bar"),
-    ("L_bar_m", "m", "cruise step length L_bar"),
-    ("L_max_m", "m", "walk/run threshold on the step length L_max"),
-    ("double_support_fraction", "1", "part of each step in double support (walk) or flight (run)"),
-    ("com_height_m", "m", "default reference CoM height over the ZMP"),
+# one parameter planner_<field> per PlannerParams field: field, FMI type, unit, description;
+# a Real or Integer below 0, or an empty String, means the robot's default
+SETTINGS = (
+    ("alpha", "Real", "m/s", "alpha of section 6 (Delta L = alpha Delta T)"),
+    ("T_bar_s", "Real", "s", "cruise step duration T_bar"),
+    ("L_bar_m", "Real", "m", "cruise step length L_bar"),
+    ("L_max_m", "Real", "m", "walk/run threshold on the step length L_max"),
+    ("foot_distance_m", "Real", "m", "lateral distance between the feet, centre to centre"),
+    ("foot_length_m", "Real", "m", "footprint along the foot's x axis"),
+    ("foot_width_m", "Real", "m", "footprint along the foot's y axis"),
+    ("com_height_m", "Real", "m", "default reference CoM height over the ZMP"),
+    ("head_clearance_m", "Real", "m", "top of the head above the CoM, with a safety margin"),
+    ("min_com_height_m", "Real", "m", "lowest reference CoM height under an overhang"),
+    ("double_support_fraction", "Real", "1",
+     "part of each step in double support (walk) or flight (run)"),
+    ("initial_double_support_s", "Real", "s", "first weight shift from standing"),
+    ("preview_horizon_s", "Real", "s", "the plan covers at least [t, t + this]; raised to "
+     "window_horizon_s + 0.2 s when shorter"),
+    ("overhang_margin_steps", "Integer", "", "steps over which the CoM height blends down before "
+     "an overhang and up after"),
+    ("first_support_side", "String", "", "support foot of the first step from standing: left or right"),
+    ("time_quantum_s", "Real", "s", "> 0: phase durations rounded to multiples of this"),
 )
+_UNSET = {"Real": -1.0, "Integer": -1, "String": ""}
+
+
+def _planner_parameter(name: str, typ: str, unit: str, text: str) -> FmiVar:
+    unset = "empty" if typ == "String" else "< 0"
+    return FmiVar(f"planner_{name}", typ, "parameter", f"{text}; {unset}: the robot's default",
+                  unit=unit, start=_UNSET[typ])
+
 
 PARAMETERS = (
     FmiVar("robot", "String", "parameter", "robot whose planner defaults are used: hrp4 or op3",
@@ -40,8 +62,7 @@ PARAMETERS = (
     FmiVar("start_x_m", "Real", "parameter", "start feet midpoint x, world frame", unit="m", start=0.0),
     FmiVar("start_y_m", "Real", "parameter", "start feet midpoint y, world frame", unit="m", start=0.0),
     FmiVar("start_yaw_rad", "Real", "parameter", "start heading", unit="rad", start=0.0),
-    *(FmiVar(f"planner_{name}", "Real", "parameter", f"{text}; <= 0: the robot's default",
-             unit=unit, start=0.0) for name, unit, text in TUNABLE),
+    *(_planner_parameter(*setting) for setting in SETTINGS),
     FmiVar("window_horizon_s", "Real", "parameter", "the plan window covers [t, t + this + step]: "
            "the MPC's preview horizon T_p (the planner's own preview is raised to this + 0.2 s "
            "when shorter)", unit="s", start=1.8),
@@ -71,11 +92,14 @@ VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
 
 
 def planner_params(values: Mapping[str, Any]) -> PlannerParams:
-    """The robot's planner defaults (robots/<robot>/robot.yaml) with the FMI overrides applied."""
+    """The robot's planner defaults (robots/<robot>/robot.yaml) with the FMI parameters given
+    (those below 0, or empty) applied."""
     spec = load_robot(str(values["robot"]))        # ConfigError listing the robots
     overrides = dict(spec.planner)
-    overrides.update({name: float(values[f"planner_{name}"]) for name, _, _ in TUNABLE
-                      if values[f"planner_{name}"] > 0})
+    for name, typ, _, _ in SETTINGS:
+        value = values[f"planner_{name}"]
+        if (value != "") if typ == "String" else (value >= 0):
+            overrides[name] = value
     params = _FACTORIES[spec.name](**overrides)
     # the plan must reach past the window (plus a communication step)
     needed_s = float(values["window_horizon_s"]) + WINDOW_MARGIN_S
@@ -93,11 +117,6 @@ def command(values: Mapping[str, Any], t_s: float) -> VelocityCommand:
     h = float(values["com_height_m"])
     return VelocityCommand(t_s, float(values["vx_mps"]), float(values["vy_mps"]),
                            float(values["yaw_rate_radps"]), h if h > 0 else None)
-
-
-def same_command(a: VelocityCommand, b: VelocityCommand) -> bool:
-    return (a.vx_mps, a.vy_mps, a.yaw_rate_radps, a.com_height_m) == \
-        (b.vx_mps, b.vy_mps, b.yaw_rate_radps, b.com_height_m)
 
 
 def landed(support: tuple[Footstep, ...], values: Mapping[str, Any]) -> tuple[Footstep, ...]:

@@ -17,20 +17,21 @@ replanning: ismpc.orchestrator.cosim_plan.
 fmu_dir None: the three FMUs are built once per process into a temporary folder.
 
 Agreement with InProcessChain (same scenario, same plant): the CoM trajectory,
-ZMP, forces and footsteps are the same to rounding (1e-15 m seen over 12-18 s
-of walking, stairs, pushes, explicit footstep lists, running at a constant
-command), with two exceptions that come from the in-process planner, not from
-the co-simulation: (1) PlannerStage plans with the scenario's whole command
-schedule, so a command change shapes the plan up to a preview horizon before
-it happens, whereas planner.fmu knows the commands received so far (a causal
-PlannerStage that also replans at a command change agrees with FmuChain);
-(2) under an overhang planner.fmu replans from the footsteps on the ground
-only, so the reference CoM height of the steps after the overhang no longer
-sees the overhang steps behind and rises one step earlier than in-process.
-The `replanned` flag comes one tick after InProcessChain's: the window changes
-at the tick after a touchdown (in-process: the plan for that tick is made at
-the touchdown tick). Settings no FMI parameter carries (for example
-planner.foot_distance_m) are refused with a ConfigError (cosim_params).
+ZMP, forces, phases and footsteps are the same to rounding (1e-15 m seen; tests
+check 1e-9 on the first 4 s of every scenario file, longer where a command
+changes or an overhang is passed). Both plan online alike
+(ismpc.fmus.fmi_planner_online): the commands received so far, replanning from
+the feet on the ground after the overhang_margin_steps footsteps walked before
+them; in-process at each touchdown and at each command change, here at every
+step, which gives the same plan. The `replanned` flag of a touchdown comes one
+tick after InProcessChain's: the window changes at the tick after a touchdown
+(in-process: the plan for that tick is made at the touchdown tick); a command
+change is flagged at its tick by both. The kinematics FMU starts on the plant's
+start feet (plants.initial_feet of the first window) over the terrain, as the
+physics plant's in-process KinematicController; with the same plan and MPC
+outputs its joint targets are the in-process ones (1e-9 rad). Every planner
+and MPC setting has its FMI parameter; a value that would not reach the FMUs
+unchanged is refused with a ConfigError (cosim_params).
 """
 from __future__ import annotations
 
@@ -135,14 +136,15 @@ class FmuChain:
 
     # -- set-up --------------------------------------------------------------------------------
     def _initialise(self, wiring) -> None:
-        parameters = {"planner": planner_parameters(self.cfg), "mpc": mpc_parameters(self.cfg),
-                      "kinematics": kinematics_parameters(self.cfg)}
+        parameters = {"planner": planner_parameters(self.cfg), "mpc": mpc_parameters(self.cfg)}
         self._set_host_command(0.0)
         self.bus.set_host({"use_measured_feet": False, "use_swing_foot": False})
         defaults: dict[str, dict[str, Any]] = {}
         for component, name, _, value in wiring.defaults:
             defaults.setdefault(component, {})[name] = value
         for kind, fmu in self.fmus.items():
+            if kind == "kinematics":   # it starts where the planner's first window starts
+                parameters[kind] = kinematics_parameters(self.cfg, self._read_plan())
             fmu.set_values(parameters[kind])
             fmu.setup(0.0)
             fmu.enter_initialization()

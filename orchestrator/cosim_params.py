@@ -3,9 +3,11 @@
 Each FMU rebuilds its core's parameters from its FMI parameters (the robot's
 defaults plus the overrides it exposes). check_fmu_parameters() rebuilds them
 here the same way, through the FMUs' own mapping functions, and compares with
-the run configuration: a scenario setting that an FMU cannot take (for example
-planner.initial_double_support_s, which has no FMI parameter) is a ConfigError
-naming it, before anything is instantiated, rather than a silently different run.
+the run configuration: every PlannerParams and MpcParams field has its FMI
+parameter, so this only catches a value that does not survive the trip (a new
+field without a parameter, a terrain whose text form does not read back), as a
+ConfigError naming it, before anything is instantiated, rather than a silently
+different run.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ from dataclasses import fields
 from typing import Any
 
 from ..fmus.common.errors import ConfigError
+from ..fmus.common.plan import Plan
 from ..fmus.fmi_terrain_codec import terrain_from_text, terrain_to_text
 from .config import RunConfig
 
@@ -21,6 +24,7 @@ from .config import RunConfig
 # and raises its preview to cover the window, so they need not agree
 _PLANNER_FREE = ("preview_horizon_s",)
 KINEMATICS_ITERATIONS = 4   # IK iterations per tick, as the in-process physics plant uses
+_CAST = {"Real": float, "Integer": int, "String": str}
 
 
 def _footsteps_text(cfg: RunConfig) -> str:
@@ -38,26 +42,41 @@ def _footsteps_text(cfg: RunConfig) -> str:
 
 def planner_parameters(cfg: RunConfig) -> dict[str, Any]:
     """planner.fmu parameters: robot, terrain and footsteps as text, the start pose (the
-    origin, as the in-process planner), the tunable gait values, the MPC's preview as window."""
-    from ..fmus.fmi_planner_io import TUNABLE
+    origin, as the in-process planner), every planner setting, the MPC's preview as window."""
+    from ..fmus.fmi_planner_io import SETTINGS
 
     values: dict[str, Any] = {"robot": cfg.scenario.robot, "terrain": terrain_to_text(cfg.scenario.terrain),
                               "footsteps": _footsteps_text(cfg), "start_x_m": 0.0, "start_y_m": 0.0,
                               "start_yaw_rad": 0.0, "window_horizon_s": float(cfg.mpc.preview_horizon_s)}
-    values.update({f"planner_{name}": float(getattr(cfg.planner, name)) for name, _, _ in TUNABLE})
+    values.update({f"planner_{name}": _CAST[typ](getattr(cfg.planner, name)) for name, typ, _, _ in SETTINGS})
     return values
 
 
 def mpc_parameters(cfg: RunConfig) -> dict[str, Any]:
-    m = cfg.mpc
-    return {"robot": cfg.scenario.robot, "delta_s": float(m.delta_s), "f_min_N": float(m.f_min_N),
-            "footstep_adaptation": bool(m.footstep_adaptation), "solver": str(m.solver)}
+    """mpc.fmu parameters: the robot and every MPC setting."""
+    from ..fmus.fmi_mpc_io import SETTINGS
+
+    values: dict[str, Any] = {"robot": cfg.scenario.robot,
+                              "footstep_adaptation": bool(cfg.mpc.footstep_adaptation)}
+    values.update({name: _CAST[typ](getattr(cfg.mpc, name)) for name, typ, _, _ in SETTINGS})
+    return values
 
 
-def kinematics_parameters(cfg: RunConfig) -> dict[str, Any]:
-    return {"robot": cfg.scenario.robot, "delta_s": float(cfg.mpc.delta_s),
-            "swing_height_m": float(cfg.swing_height_m), "iterations_per_tick": KINEMATICS_ITERATIONS,
-            "start_x_m": 0.0, "start_y_m": 0.0, "start_yaw_rad": 0.0}
+def kinematics_parameters(cfg: RunConfig, plan: Plan) -> dict[str, Any]:
+    """kinematics.fmu parameters: the robot, the control period, the swing apex, the terrain,
+    and the start as the physics plant resets its controller: on the feet of the plan's first
+    footstep (ismpc.orchestrator.plants.initial_feet), CoM at its reference height above it."""
+    from ..fmus.fmi_kinematics_io import start_pose_values
+    from .plants import initial_feet
+
+    f0 = plan.footsteps[0]
+    feet = initial_feet(plan, cfg.planner.foot_distance_m)
+    values: dict[str, Any] = {"robot": cfg.scenario.robot, "delta_s": float(cfg.mpc.delta_s),
+                              "swing_height_m": float(cfg.swing_height_m),
+                              "iterations_per_tick": KINEMATICS_ITERATIONS,
+                              "terrain": terrain_to_text(cfg.scenario.terrain)}
+    values.update(start_pose_values(feet["left"], feet["right"], (f0.x_m, f0.y_m, f0.z_m + f0.com_height_m)))
+    return values
 
 
 def _differences(want, got, skip=()) -> list[str]:

@@ -1,16 +1,18 @@
 """Host-side logic of the FMU chain: the landed feet the planner replans from, plan changes, and
 the MPC FMU's outputs as an MpcOutput.
 
-Replanning semantics (they reproduce ismpc.orchestrator.chain.PlannerStage.on_touchdown):
+Replanning semantics (both routes plan online through ismpc.fmus.fmi_planner_online):
 the planner FMU replans at every step from the footsteps on the ground at t
-(support_at), and InProcessChain replans once, after the MPC tick at which a
-footstep touches down, from where the MPC landed it, the new plan serving from
-the next tick on. Both give the same plan at every tick when the planner FMU is
-told, at step t, the positions the MPC reported at the previous tick for the
-footsteps it had then counted as landed (index < next_footstep_index), and the
-planned positions for the others: at the touchdown tick the touching footstep is
-still at its planned position (the old plan is regenerated unchanged), one
-tick later at its landed one. LandedFeet computes those planner inputs.
+(support_at, after the overhang_margin_steps footsteps before them), and
+InProcessChain replans at a command change, before the MPC tick, and after the
+MPC tick at which a footstep touches down, from where the MPC landed it, the
+new plan serving from the next tick on. Both give the same plan at every tick
+when the planner FMU is told, at step t, the positions the MPC reported at the
+previous tick for the footsteps it had then counted as landed (index <
+next_footstep_index), and the planned positions for the others: at the
+touchdown tick the touching footstep is still at its planned position (the old
+plan is regenerated unchanged), one tick later at its landed one. LandedFeet
+computes those planner inputs (an explicit footstep list follows them too).
 Footsteps are matched by start_s, which the plan window keeps while it slides.
 """
 from __future__ import annotations

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fmus.kinematics import KinematicController, PhaseInfo
+from ..fmus.kinematics import PhaseInfo
 from ..fmus.kinematics.swing import FootPose
 from ..fmus.mpc import VhipPlant
 from .chain import InProcessChain
@@ -55,13 +55,13 @@ def chain_step_times(cfg: RunConfig, seconds: float = 6.0, kinematics: bool = Tr
     rows = []
     inproc = InProcessChain(cfg)
     ctrl = None
-    if kinematics:
-        from ..fmus.fmi_kinematics_io import start_soles
-        from .cosim_params import KINEMATICS_ITERATIONS
+    if kinematics:   # the controller the kinematics FMU builds, reset where the FMU resets it
+        from ..fmus.fmi_kinematics_io import make_controller, start_com, start_soles
+        from .cosim_params import kinematics_parameters
 
-        ctrl = KinematicController.from_robot(cfg.robot, cfg.swing_height_m, cfg.mpc.delta_s,
-                                              iterations_per_tick=KINEMATICS_ITERATIONS)
-        ctrl.reset(*start_soles(ctrl, {"start_x_m": 0.0, "start_y_m": 0.0, "start_yaw_rad": 0.0}))
+        params = kinematics_parameters(cfg, inproc.plan)
+        ctrl = make_controller(params)
+        ctrl.reset(*start_soles(ctrl, params), com_position_m=start_com(params))
 
     def core_joints(t, out):
         j = min(out.next_footstep_index, len(inproc.plan.footsteps) - 1)

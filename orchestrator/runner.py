@@ -72,12 +72,13 @@ def _plant_payload(ps) -> dict:
             "joint_positions_rad": ps.joint_positions_rad or {}}
 
 
-def make_chain(cfg, controllers: str):
-    """The controller chain: the cores in-process, or their FMUs through FMPy."""
+def make_chain(cfg, controllers: str, plant: str = "model"):
+    """The controller chain: the cores in-process, or their FMUs through FMPy (with the
+    kinematics FMU for the physics plant only)."""
     if controllers == "fmu":
         from .cosim import FmuChain
 
-        return FmuChain(cfg)
+        return FmuChain(cfg, kinematics=(plant == "pybullet"))
     return InProcessChain(cfg)
 
 
@@ -95,7 +96,7 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
     with McapLog(log_path) as log:
         try:
             cfg = resolve(scenario, gui)
-            chain = make_chain(cfg, controllers)
+            chain = make_chain(cfg, controllers, plant)
             the_plant = make_plant(plant, cfg, chain.plan)
             delta = cfg.mpc.delta_s
             log.write("/run/info", 0.0, {"robot": scenario.robot, "name": scenario.name, "plant": plant,
@@ -156,7 +157,10 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
                         status, reason = "fell", ps.fall_reason
                         break
             finally:
-                the_plant.close()
+                try:
+                    the_plant.close()
+                finally:
+                    chain.close()
         except KeyboardInterrupt as exc:
             status, reason = "interrupted", f"interrupted by {type(exc).__name__}"
             log.write("/events", ts[-1] if ts else 0.0, {"kind": "error", "detail": reason})

@@ -1,27 +1,36 @@
 """The controller chain through its FMUs (FMPy) against the cores in-process, on the point mass."""
 from __future__ import annotations
 
+from dataclasses import fields, replace
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from dataclasses import replace
-
+from ismpc.fmus import fmi_mpc_io, fmi_planner_io
 from ismpc.fmus.common.errors import ConfigError, IsmpcError
 from ismpc.fmus.common.plan import Plan
-from ismpc.fmus.planner import window
-from ismpc.fmus.fmi_kinematics_io import start_soles
-from ismpc.fmus.kinematics import KinematicController, PhaseInfo
+from ismpc.fmus.fmi_kinematics_io import make_controller, start_com, start_soles
+from ismpc.fmus.fmi_plan_codec import N_PLAN
+from ismpc.fmus.kinematics import PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.fmus.mpc import ComState, VhipPlant
+from ismpc.fmus.mpc.params import MpcParams
+from ismpc.fmus.planner import PlannerParams, window
 from ismpc.orchestrator.chain import InProcessChain
 from ismpc.orchestrator.config import resolve
 from ismpc.orchestrator.cosim import CosimError, FmuChain, built_fmu_dir
-from ismpc.orchestrator.cosim_params import check_fmu_parameters
+from ismpc.orchestrator.cosim_params import check_fmu_parameters, kinematics_parameters
 from ismpc.orchestrator.cosim_plan import plan_changed
 from ismpc.orchestrator.cosim_slave import FmuInstance
-from ismpc.orchestrator.scenario import parse_scenario
+from ismpc.orchestrator.scenario import load_scenario, parse_scenario
 
 DELTA_S = 0.01
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+SCENARIO_FILES = sorted(SCENARIOS.glob("*.yaml")) + sorted((SCENARIOS / "paper").glob("*.yaml"))
+# seconds compared per file: the first 4 s, or past what happens later (a push at 5.0 s, a
+# command change at 4.0 s, the OP3 walking under its overhang and on past it)
+SECONDS = {"hrp4_push_walk": 5.3, "run_ramps": 4.5, "op3_experiment": 10.0}
 
 
 def _config(command: str, extra: str = ""):
@@ -89,13 +98,19 @@ def test_the_planner_replans_from_the_landed_feet():
 
 def test_the_kinematics_fmu_gives_the_core_joint_targets():
     cfg = _config("{t_s: 0.0, vx_mps: 0.3}")
-    ctrl = KinematicController.from_robot(cfg.robot, cfg.swing_height_m, DELTA_S, iterations_per_tick=4)
-    left, right = start_soles(ctrl, {"start_x_m": 0.0, "start_y_m": 0.0, "start_yaw_rad": 0.0})
-    start = ctrl.reset(left, right, t_s=0.0)
     worst, lifted = [0.0], []
     with FmuChain(cfg) as chain:
+        # the core built and reset from the same parameters: on the plan's start feet,
+        # +/- foot_distance / 2 = 0.125 m, CoM at the reference height over them
+        params = kinematics_parameters(cfg, chain.plan)
+        ctrl = make_controller(params)
+        left, right = start_soles(ctrl, params)
+        assert (left.y_m, right.y_m) == (0.125, -0.125)
+        start = ctrl.reset(left, right, com_position_m=start_com(params), t_s=0.0)
         q0 = chain.initial_joint_targets()
         assert max(abs(q0[n] - start.joint_positions_rad[n]) for n in q0) <= 1e-12
+        assert chain.kinematics_outputs["left_sole_y_m"] == 0.125
+        assert chain.kinematics_outputs["com_error_m"] < 1e-6
 
         def compare(t, out):
             q = chain.joint_targets(t, out)
@@ -145,15 +160,21 @@ def test_fmu_call_failures_name_the_fmu_the_call_and_the_time():
         planner.close()
 
 
-def test_settings_no_fmu_parameter_carries_are_refused_before_loading():
+def test_every_planner_and_mpc_setting_is_an_fmu_parameter(monkeypatch):
+    assert {f.name for f in fields(PlannerParams)} == {n for n, *_ in fmi_planner_io.SETTINGS}
+    assert {f.name for f in fields(MpcParams)} == {n for n, *_ in fmi_mpc_io.SETTINGS} | {"footstep_adaptation"}
     cfg = _config("{t_s: 0.0, vx_mps: 0.3}", "planner:\n  foot_distance_m: 0.2\n")
+    cfg = replace(cfg, planner=cfg.planner.with_overrides({"overhang_margin_steps": 0, "first_support_side": "left"}),
+                  mpc=cfg.mpc.with_overrides({"kin_sigma": 0.4, "max_footsteps": 3, "solver": "proxqp"}))
+    check_fmu_parameters(cfg)
+    # a setting without its parameter is refused, naming it, before anything is loaded
+    settings = tuple(x for x in fmi_planner_io.SETTINGS if x[0] != "foot_distance_m")
+    monkeypatch.setattr(fmi_planner_io, "SETTINGS", settings)
     with pytest.raises(ConfigError) as info:
         check_fmu_parameters(cfg)
     assert "planner.foot_distance_m = 0.2 (the FMU would use 0.25)" in str(info.value)
-    assert "mpc.lateral_displacement_m = 0.2 (the FMU would use 0.25)" in str(info.value)
     with pytest.raises(IsmpcError):
         FmuChain(cfg, kinematics=False)
-    check_fmu_parameters(_config("{t_s: 0.0, vx_mps: 0.3}", "planner:\n  T_bar_s: 0.8\n"))
 
 
 def test_a_replan_is_told_from_a_window_sliding_on():
@@ -170,3 +191,110 @@ def test_a_replan_is_told_from_a_window_sliding_on():
     stand = Plan((replace(plan.footsteps[0], single_support_s=5.0, transition_s=0.0),))
     stretched = Plan((replace(stand.footsteps[0], single_support_s=7.0),))
     assert not plan_changed(stand, stretched)                     # a final stand stretched on
+
+
+def _spy_plans(chain: InProcessChain) -> list[Plan]:
+    """The plans InProcessChain's MPC ticks on, one per tick."""
+    plans, step = [], chain.mpc.step
+
+    def spy(t_s, com, plan, swing_foot_xy=None):
+        plans.append(plan)
+        return step(t_s, com, plan, swing_foot_xy)
+
+    chain.mpc.step = spy
+    return plans
+
+
+def _run(chain, cfg, seconds: float):
+    """Closed loop on the VH-IP point mass with the scenario's pushes (velocity impulses at the
+    tick, as the runner's model plant): CoM after each tick, (output, replanned, plan)."""
+    f0 = chain.plan.footsteps[0]
+    plant = VhipPlant(np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]), np.zeros(3), cfg.mpc.mass_kg)
+    pushes = sorted(cfg.scenario.pushes, key=lambda p: p.t_s)
+    coms, rows = [], []
+    for k in range(int(round(seconds / cfg.mpc.delta_s))):
+        t = round(k * cfg.mpc.delta_s, 9)
+        while pushes and pushes[0].t_s <= t + 1e-9:
+            push = pushes.pop(0)
+            plant.push(np.asarray(push.force_N, float), push.duration_s)
+        out, replanned = chain.tick(t, plant.state())
+        plant.apply(out)
+        coms.append(plant.position_m.copy())
+        rows.append((out, replanned, chain.plan))
+    return np.array(coms), rows
+
+
+def _footstep_difference(a, b) -> float:
+    """Largest difference of the numbers of two footsteps; AssertionError if anything else differs."""
+    assert (a.side, a.mode, a.region is None) == (b.side, b.mode, b.region is None)
+    numbers = [(getattr(a, f), getattr(b, f)) for f in ("x_m", "y_m", "z_m", "yaw_rad", "start_s",
+               "single_support_s", "transition_s", "com_height_m", "slope_rad")]
+    if a.region is not None:
+        numbers += [(getattr(a.region, f.name), getattr(b.region, f.name)) for f in fields(a.region)]
+    return max(abs(x - y) for x, y in numbers)
+
+
+@pytest.mark.parametrize("path", SCENARIO_FILES, ids=lambda p: p.stem)
+def test_every_scenario_file_runs_alike_through_the_fmus(path):
+    """FmuChain == InProcessChain on the point mass: CoM, MPC outputs and the plan window the
+    MPC ticks on, tick by tick, over the first seconds of every scenario file."""
+    cfg = resolve(load_scenario(path))
+    seconds = SECONDS.get(path.stem, 4.0)
+    inproc = InProcessChain(cfg)
+    plans = _spy_plans(inproc)
+    ref, ref_rows = _run(inproc, cfg, seconds)
+    with FmuChain(cfg, kinematics=False) as chain:
+        got, rows = _run(chain, cfg, seconds)
+        fallbacks = chain.mpc.state.fallbacks
+    assert np.max(np.abs(got - ref)) <= 1e-9
+    assert fallbacks == inproc.mpc.state.fallbacks
+    horizon_s = cfg.mpc.preview_horizon_s + cfg.mpc.delta_s
+    worst = 0.0
+    for k, ((a, _, _), (b, _, window_b), plan_a) in enumerate(zip(ref_rows, rows, plans)):
+        t = a.t_s
+        # the steps the MPC previews (the footstep after them, which the preview does not
+        # reach, may be missing in-process, or carry the CoM height of an older plan)
+        window_a = [f for f in window(plan_a, t, horizon_s).footsteps if f.start_s <= t + horizon_s]
+        window_fmu = [f for f in window_b.footsteps if f.start_s <= t + horizon_s]
+        assert len(window_a) == len(window_fmu) and len(window_b.footsteps) <= N_PLAN, t
+        worst = max([worst] + [_footstep_difference(fa, fb) for fa, fb in zip(window_a, window_fmu)])
+        assert (a.phase, a.support_side, a.fallback) == (b.phase, b.support_side, b.fallback), t
+        assert abs(a.f_z_N - b.f_z_N) <= 1e-6 and abs(a.com_height_ref_m - b.com_height_ref_m) <= 1e-9
+        assert np.allclose(a.zmp_m, b.zmp_m, atol=1e-9, equal_nan=True)
+        # the adapted footsteps, matched by their start times
+        start_a = {plan_a.footsteps[int(i)].start_s: r for i, r in zip(a.footstep_indices, a.footsteps_m)
+                   if i < len(plan_a.footsteps)}
+        start_b = {window_b.footsteps[int(i)].start_s: r for i, r in zip(b.footstep_indices, b.footsteps_m)}
+        for s_b, r_b in start_b.items():
+            if s_b in start_a:
+                worst = max(worst, float(np.max(np.abs(start_a[s_b] - r_b))))
+        assert plan_a.footsteps[a.next_footstep_index].start_s == window_b.footsteps[b.next_footstep_index].start_s
+    assert worst <= 1e-9
+    # the chains replanned alike: touchdowns one tick later through the FMUs, command changes
+    # at their tick
+    replans = [k for k, (_, r, _) in enumerate(ref_rows) if r]
+    assert len(replans) == sum(r for _, r, _ in rows) == inproc.planner.replans
+    if cfg.scenario.command is not None:
+        assert len(replans) >= 2
+
+
+def test_the_in_process_planner_knows_only_the_commands_received():
+    """Before a command changes the plan is the one of the earlier command; at the change the
+    plan is replanned, before the MPC tick, from the feet on the ground."""
+    straight = _config("{t_s: 0.0, vx_mps: 0.3}")
+    turning = _config("{t_s: 0.0, vx_mps: 0.3}\n  - {t_s: 2.0, vx_mps: 0.3, yaw_rate_radps: 0.2}")
+    a, b = InProcessChain(straight), InProcessChain(turning)
+    plans_a, plans_b = _spy_plans(a), _spy_plans(b)
+    _, rows_a = _run(a, straight, 2.5)
+    _, rows_b = _run(b, turning, 2.5)
+    change = 200
+    assert all(pa == pb for pa, pb in zip(plans_a[:change], plans_b[:change]))
+    assert rows_b[change][1] and not rows_a[change][1]     # replanned at the change
+    before, after = plans_b[change - 1], plans_b[change]
+    kept = [f for f in after.footsteps if f.start_s <= 2.0]
+    assert kept == [f for f in before.footsteps if f.start_s <= 2.0]   # the feet on the ground stay
+    # the steps after it turn by yaw_rate T each, T = 0.94 s (the stride of a step that
+    # started before the change keeps its heading)
+    later = [f for f in after.footsteps if f.start_s > 2.0]
+    yaw_steps = np.diff([f.yaw_rad for f in later[:4]])
+    assert np.allclose(yaw_steps, 0.2 * 0.94, atol=1e-9)

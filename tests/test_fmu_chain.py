@@ -11,11 +11,11 @@ from ismpc.fmus.fmi_plan_codec import decode_plan, encode_plan, plan_variables
 from ismpc.fmus.fmi_ssp import chain_connections, write_ssp
 from ismpc.fmus.fmi_terrain_codec import terrain_to_text
 from ismpc.fmus.common.plan import Plan
-from ismpc.fmus.common.terrain import Patch, Terrain
+from ismpc.fmus.common.terrain import Overhang, Patch, Terrain
 from ismpc.fmus.kinematics import KinematicController, PhaseInfo
 from ismpc.fmus.mpc import ComState, IsMpc
-from ismpc.fmus.planner import (CommandSchedule, StartFeet, VelocityPlanner, hrp4_planner_params,
-                                support_at, window)
+from ismpc.fmus.planner import (CommandSchedule, StartFeet, VelocityPlanner, current_index,
+                                hrp4_planner_params, support_at, window)
 from ismpc.robots import load_robot
 from test_fmu_support import FmpySlave, built_fmus, cosim_initial_values, walking_plan
 
@@ -29,15 +29,17 @@ def fmu_dir(tmp_path_factory):
     return built_fmus(tmp_path_factory)
 
 
-def _planner_windows(steps: int) -> list[Plan]:
-    """The planner core in-process, as the FMU drives it: from standing, replanned each tick."""
-    planner = VelocityPlanner(hrp4_planner_params(**load_robot("hrp4").planner), TERRAIN)
+def _planner_windows(steps: int, terrain: Terrain = TERRAIN) -> list[Plan]:
+    """The planner core in-process, as the FMU drives it: from standing, replanned each tick
+    from the support after the two footsteps walked before it (overhang_margin_steps)."""
+    planner = VelocityPlanner(hrp4_planner_params(**load_robot("hrp4").planner), terrain)
     schedule = CommandSchedule.constant(vx_mps=0.3)
     plan = planner.plan_from_standing(0.0, StartFeet(), schedule)
     windows = []
     for k in range(steps):
         t = k * H_S
-        plan = planner.plan(t, support_at(plan, t), schedule)
+        j = current_index(plan, t)
+        plan = planner.plan(t, plan.footsteps[max(j - 2, 0):j] + support_at(plan, t), schedule)
         windows.append(Plan(window(plan, t, 1.8 + H_S).footsteps[:8]))
     return windows
 
@@ -66,6 +68,32 @@ def test_planner_fmu_gives_the_core_plan_windows(fmu_dir):
     late = got[-1].footsteps
     assert all(b.x_m > a.x_m for a, b in zip(late[1:-1], late[2:]))
     assert any(f.z_m == 0.04 for f in late if f.x_m > 0.6)
+
+
+def test_planner_fmu_keeps_the_crouch_of_an_overhang_behind(fmu_dir):
+    """Past an overhang the CoM height rises back over overhang_margin_steps steps: the
+    replanning sees the overhang under the footsteps just walked."""
+    terrain = Terrain(overhangs=(Overhang((0.5, 0.7), (-1.0, 1.0), (1.3, 1.5)),))
+    s = FmpySlave(fmu_dir / "planner.fmu", values={"terrain": terrain_to_text(terrain), "vx_mps": 0.3})
+    s.initialise()
+    heights, got = {}, []   # start_s -> the CoM height of each step while it is the support
+    for k in range(800):
+        s.step(k * H_S, H_S)
+        got.append(_as_plan(s.get(PLAN_NAMES)))
+        f = got[-1].footsteps[0]
+        heights[f.start_s] = (f.x_m, f.com_height_m)
+    s.close()
+    assert got == _planner_windows(800, terrain)
+    steps = [heights[t] for t in sorted(heights)]
+    capped = [j for j, (_, h) in enumerate(steps) if h < 0.56 + 1e-9]
+    # h = bottom - head clearance = 1.3 - 0.75 = 0.55 m under it (the default 0.7 m elsewhere),
+    # then cap + k / 3 (0.7 - cap) for the k-th step after it
+    cap = 1.3 - 0.75
+    last = capped[-1]
+    assert steps[last][1] == pytest.approx(cap)
+    assert steps[last + 1][1] == pytest.approx(cap + (0.7 - cap) / 3)
+    assert steps[last + 2][1] == pytest.approx(cap + 2 * (0.7 - cap) / 3)
+    assert steps[last + 3][1] == pytest.approx(0.7)
 
 
 def test_planner_with_invalid_terrain_logs_at_initialisation_and_fails_each_step(fmu_dir):

@@ -75,7 +75,7 @@ def test_a_python_host_without_ismpc_runs_the_fmu(fmu_dir, expected):
 
 
 _TWO_EXTRACTIONS = r"""
-import json, shutil, sys
+import json, os, shutil, sys
 sys.path.insert(0, sys.argv[3])
 from test_fmu_support import run_fmpy
 import fmpy
@@ -92,7 +92,10 @@ for n in range(2):                 # FMPy unpacks each simulation into a new tem
                if name.startswith(("ismpc_mpc_", "ismpc_kinematics_")) and hasattr(m, "__path__")}
     for folder in folders:         # delete the unpacked FMU the cached modules came from
         shutil.rmtree(folder.split("/resources/")[0], ignore_errors=True)
-print(json.dumps(out))
+print(json.dumps(out), flush=True)
+# every instance is freed: leave without finalising the interpreter the FMUs ran in (native
+# extensions may crash in their exit handlers then, see ismpc.fmus.build)
+os._exit(0)
 """
 
 

@@ -1,7 +1,9 @@
 """FMI 2.0 co-simulation slave of the kinematic controller (pythonfmu): a thin adapter.
 
-The initialisation resets the controller standing at start_* and outputs that
-posture. do_step(t, h) computes the joint targets for t + h, the time of the
+The initialisation resets the controller standing on the start sole poses
+(use_start_pose: the plant's start, ismpc.orchestrator.plants.initial_feet) or on
+the posture's own standing feet at start_x_m, start_y_m, start_yaw_rad, and
+outputs that posture. do_step(t, h) computes the joint targets for t + h, the time of the
 MPC's CoM prediction (com_ref_* inputs), from the plan window and the MPC's
 adapted next footstep. The communication step must equal the control period.
 Variables: ismpc.fmus.fmi_kinematics_io. No Python exception crosses FMI: a
@@ -17,7 +19,7 @@ from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from ismpc.fmus.fmi_kinematics_io import (VARIABLES, com_reference, make_controller, next_footstep,
-                                          output_values, phase_info, start_soles)
+                                          output_values, phase_info, start_com, start_soles)
 from ismpc.fmus.fmi_plan_codec import decode_plan
 from ismpc.fmus.fmi_resources import bind_resources
 from ismpc.fmus.fmi_variables import initial_values, register_variables
@@ -56,7 +58,7 @@ class IsmpcKinematics(Fmi2Slave):
             ctrl = make_controller(self.values)
             self._robot = str(self.values["robot"])
             left, right = start_soles(ctrl, self.values)
-            out = ctrl.reset(left, right, t_s=self._start_s)
+            out = ctrl.reset(left, right, com_position_m=start_com(self.values), t_s=self._start_s)
             self.values.update(output_values(out, self._robot))
             self._ctrl = ctrl
         except Exception as exc:

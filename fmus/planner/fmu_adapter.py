@@ -2,14 +2,17 @@
 
 Velocity mode (footsteps parameter empty): at the start the robot stands at
 start_*; each do_step(t, h) replans from the footsteps on the ground at t (at
-their measured positions when use_measured_feet) with the commands received so
-far, and outputs the plan window from the support at t covering
-[t, t + window_horizon_s + h]. Explicit mode: the listed footsteps are planned
-once and windowed the same way. The window at the start time is output in
-initialisation mode already. Variables: ismpc.fmus.fmi_planner_io. No Python
-exception crosses FMI: a failing step is logged and do_step returns False
-(fmi2Discard); an invalid parameter is logged with fmi2Error status at the
-initialisation, and every step then fails with that message.
+their measured positions when use_measured_feet), after the
+planner_overhang_margin_steps footsteps walked before them, with the commands
+received so far (ismpc.fmus.fmi_planner_online), and outputs the plan window
+from the support at t covering [t, t + window_horizon_s + h]. Explicit mode:
+the listed footsteps are planned once, the support footsteps moved to the
+measured feet as they land, and windowed the same way. The window at the start
+time is output in initialisation mode already. Variables:
+ismpc.fmus.fmi_planner_io. No Python exception crosses FMI: a failing step is
+logged and do_step returns False (fmi2Discard); an invalid parameter is logged
+with fmi2Error status at the initialisation, and every step then fails with
+that message.
 """
 from __future__ import annotations
 
@@ -19,11 +22,12 @@ from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from ismpc.fmus.fmi_planner_io import (VARIABLES, command, landed, output_values, planner_params,
-                                       same_command, start_feet)
+                                       start_feet)
+from ismpc.fmus.fmi_planner_online import OnlinePlanner, with_support_moved
 from ismpc.fmus.fmi_terrain_codec import footsteps_from_text, terrain_from_text
 from ismpc.fmus.fmi_resources import bind_resources
 from ismpc.fmus.fmi_variables import initial_values, register_variables
-from ismpc.fmus.planner import CommandSchedule, VelocityPlanner, explicit_plan, support_at, window
+from ismpc.fmus.planner import VelocityPlanner, explicit_plan, window
 
 
 class IsmpcPlanner(Fmi2Slave):
@@ -42,8 +46,7 @@ class IsmpcPlanner(Fmi2Slave):
         self._planner = None
         self._error = "do_step before the initialisation"
         self._explicit = None
-        self._commands = []
-        self._plan = None
+        self._ready = False
 
     def setup_experiment(self, start_time: float, *args) -> None:
         self._start_s = float(start_time)
@@ -60,20 +63,21 @@ class IsmpcPlanner(Fmi2Slave):
         # never raise here (pythonfmu would report fmi2Fatal, then crash in fmi2FreeInstance):
         # log the error, and let every step fail with it
         v = self.values
-        self._planner, self._error = None, ""
+        self._planner, self._explicit, self._ready, self._error = None, None, False, ""
         try:
             bind_resources(self.resources)
             params = planner_params(v)
             terrain = terrain_from_text(str(v["terrain"]))
             specs = footsteps_from_text(str(v["footsteps"]))
-            planner = VelocityPlanner(params, terrain)
-            self._explicit = (explicit_plan(specs, start_feet(v), terrain, params, self._start_s)
-                              if specs else None)
-            self._commands = [command(v, self._start_s)]
-            self._plan, self._planner = None, planner
+            if specs:
+                self._explicit = explicit_plan(specs, start_feet(v), terrain, params, self._start_s)
+            else:
+                self._planner = OnlinePlanner(VelocityPlanner(params, terrain), self._start_s,
+                                              start_feet(v), command(v, self._start_s))
+            self._ready = True
             self._update(self._start_s, 0.0)
         except Exception as exc:
-            self._planner = None
+            self._planner, self._explicit, self._ready = None, None, False
             self._error = f"invalid parameters: {exc}"
             if report:
                 self.log(f"{self.instance_name}: {self._error}", Fmi2Status.error)
@@ -88,19 +92,14 @@ class IsmpcPlanner(Fmi2Slave):
             return False
 
     def _update(self, t_s: float, step_size: float) -> None:
-        if self._planner is None:
+        if not self._ready:
             raise RuntimeError(self._error)
         v = self.values
         horizon_s = float(v["window_horizon_s"]) + step_size
         if self._explicit is not None:
-            self.values.update(output_values(window(self._explicit, t_s, horizon_s)))
+            self._explicit = with_support_moved(self._explicit, t_s, lambda support: landed(support, v))
+            v.update(output_values(window(self._explicit, t_s, horizon_s)))
             return
-        new, last = command(v, t_s), self._commands[-1]
-        if not same_command(new, last):   # a schedule's times increase strictly
-            self._commands[-1:] = [new] if new.t_s <= last.t_s + 1e-12 else [last, new]
-        schedule = CommandSchedule(self._commands)
-        if self._plan is None:
-            self._plan = self._planner.plan_from_standing(t_s, start_feet(v), schedule)
-        else:
-            self._plan = self._planner.plan(t_s, landed(support_at(self._plan, t_s), v), schedule)
-        v.update(output_values(window(self._plan, t_s, horizon_s)))
+        self._planner.commands.receive(command(v, t_s))
+        plan = self._planner.replan(t_s, lambda support: landed(support, v))
+        v.update(output_values(window(plan, t_s, horizon_s)))

@@ -1,0 +1,59 @@
+"""The kinematics FMU beside the PyBullet plant's in-process kinematic controller, in a physics run."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ismpc.fmus.mpc import ComState
+from ismpc.orchestrator.chain import InProcessChain
+from ismpc.orchestrator.config import resolve
+from ismpc.orchestrator.cosim import FmuChain
+from ismpc.orchestrator.plants import make_plant
+from ismpc.orchestrator.scenario import load_scenario
+
+SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "hrp4_walk_flat.yaml"
+
+
+def test_the_fmu_chain_gives_the_physics_plant_the_in_process_joint_targets():
+    """2 s of HRP-4 walking in PyBullet (the weight shift and the first swing): the plant
+    runs on the in-process chain and its own KinematicController; FmuChain, given the same
+    CoM state each tick, computes the same MPC outputs and, through kinematics.fmu, the same
+    joint targets (from the same start posture on the plan's start feet)."""
+    cfg = resolve(load_scenario(SCENARIO))
+    delta = cfg.mpc.delta_s
+    inproc = InProcessChain(cfg)
+    plant = make_plant("pybullet", cfg, inproc.plan)
+    worst_q, worst_com, lifted, heights = 0.0, 0.0, [], []
+    try:
+        with FmuChain(cfg, kinematics=True) as chain:
+            start = chain.initial_joint_targets()
+            assert max(abs(start[n] - q) for n, q in plant.joint_targets.items()) <= 1e-9
+            pred = None
+            for k in range(int(round(2.0 / delta))):
+                t = round(k * delta, 9)
+                ps = plant.state()
+                if pred is None:   # as the runner: the measurement first, then the MPC's own model
+                    com = ComState(ps.com_position_m, ps.com_velocity_mps)
+                else:
+                    g = cfg.plant.com_filter_gain
+                    com = ComState(pred[0] + g * (ps.com_position_m - pred[0]),
+                                   pred[1] + g * (ps.com_velocity_mps - pred[1]))
+                a, _ = inproc.tick(t, com)
+                b, _ = chain.tick(t, com)
+                worst_com = max(worst_com, float(np.max(np.abs(a.com_position_m - b.com_position_m))))
+                plant.step(a, inproc)
+                q = chain.joint_targets(t, b)
+                worst_q = max(worst_q, max(abs(q[n] - v) for n, v in plant.joint_targets.items()))
+                if not chain.kinematics_outputs["left_on_ground"]:
+                    lifted.append(chain.kinematics_outputs["left_sole_z_m"])
+                heights.append(plant.state().com_position_m[2])
+                pred = (a.com_position_m, a.com_velocity_mps)
+    finally:
+        plant.close()
+    assert worst_com <= 1e-9 and worst_q <= 1e-9
+    # the physics walked it: standing, the left foot swung clear of the ground, the CoM held
+    # near its reference height (the stance 0.76 m) without a fall
+    assert not plant.state().fallen
+    assert len(lifted) > 30 and max(lifted) > 0.03
+    assert np.max(np.abs(np.array(heights) - cfg.planner.com_height_m)) < 0.03
