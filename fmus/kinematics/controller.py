@@ -24,6 +24,7 @@ from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
+from ismpc.fmus.kinematics.toe_off import heel_lift_motion, steps_down
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,7 @@ class FootState:
     on_ground: bool
     pose: FootPose                      # landed pose, or the lift-off pose while swinging
     swing: SwingTrajectory | None = None
+    lifted: FootPose | None = None      # heel-lifted pose of the last tick (toe_off), the lift-off pose
 
 
 @dataclass
@@ -107,14 +109,16 @@ class KinematicController:
 
     delta_s: control period (s); swing_height_m: swing apex above the higher ground (m);
     iterations_per_tick: at most this many IK iterations per step(), fewer once every task
-    error is within tolerance_m (m, and the same number in rad).
+    error is within tolerance_m (m, and the same number in rad). toe_off_foot_length_m: sole
+    length (m) about whose toe edge the rear foot lifts its heel before a step down (toe_off);
+    None: feet stay flat on the ground.
     """
 
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
                  initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
                  weights: IkWeights = IkWeights(), iterations_per_tick: int = 4,
                  tolerance_m: float = 1e-5, waist_frame: str | None = None,
-                 clearance: SoleClearance | None = None) -> None:
+                 clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -126,6 +130,7 @@ class KinematicController:
         self.delta_s = delta_s
         self.swing_height_m = swing_height_m
         self.clearance = clearance
+        self.toe_off_foot_length_m = toe_off_foot_length_m
         self.iterations_per_tick = iterations_per_tick
         self.tolerance_m = tolerance_m
         self.state: ControllerState | None = None
@@ -135,11 +140,13 @@ class KinematicController:
                    terrain: Terrain | None = None, **kwargs) -> KinematicController:
         """Controller for an ``ismpc.robots.RobotSpec`` (delta_s defaults to its MPC period); the
         waist (the spec's base link) is kept upright beside the torso unless waist_frame=None
-        is given. With the terrain, swing feet pass risers above the higher tread."""
+        is given. With the terrain, swing feet pass risers above the higher tread, and the rear
+        foot lifts its heel before a step down."""
         delta_s = float(spec.mpc["delta_s"]) if delta_s is None else delta_s
         kwargs.setdefault("waist_frame", spec.base_link)
         if terrain is not None:
             kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
+            kwargs.setdefault("toe_off_foot_length_m", spec.foot_length_m)
         return cls(str(spec.urdf_path), spec.left_sole_frame, spec.right_sole_frame, spec.torso_link,
                    spec.initial_posture_rad, delta_s, swing_height_m, **kwargs)
 
@@ -223,9 +230,10 @@ class KinematicController:
                     # (a foot at rest cannot already be part-way along its swing)
                     liftoff_s = wanted.liftoff_s if t_s - wanted.liftoff_s <= self.delta_s else t_s
                     liftoff_s = min(liftoff_s, t_s)
-                    foot.swing = plan_swing(foot.pose, target, liftoff_s, wanted.touchdown_s, self.swing_height_m,
+                    start = foot.pose if foot.lifted is None else foot.lifted
+                    foot.swing = plan_swing(start, target, liftoff_s, wanted.touchdown_s, self.swing_height_m,
                                             self.clearance)
-                    foot.on_ground = False
+                    foot.on_ground, foot.lifted = False, None
                 elif foot.swing.target != target or abs(foot.swing.touchdown_s - wanted.touchdown_s) > 1e-9:
                     foot.swing = retarget_swing(foot.swing, t_s, target, wanted.touchdown_s)
                 sample = foot.swing.sample(t_s)
@@ -236,6 +244,10 @@ class KinematicController:
                     # landing: stay where the swing put the foot (its target once touchdown has come)
                     foot.pose, foot.swing, foot.on_ground = foot.swing.sample(t_s).pose, None, True
                 poses[side], twists[side] = foot.pose, np.zeros(6)
+                foot.lifted = self._heel_lift(t_s, plan, schedule, side, foot.pose)
+                if foot.lifted is not None:
+                    poses[side], twists[side] = foot.lifted
+                    foot.lifted = poses[side]
         targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
                                 weights["left"], weights["right"])
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
@@ -248,6 +260,17 @@ class KinematicController:
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _heel_lift(self, t_s: float, plan: Plan, schedule, side: str, pose: FootPose):
+        """(pose, twist) of a rear foot lifting its heel in the double support before the CoM
+        steps down onto the front foot; None when the foot stays flat."""
+        j, steps = schedule.step_index, plan.footsteps
+        if (self.toe_off_foot_length_m is None or schedule.phase != "double" or j + 1 >= len(steps)
+                or steps[j].side != side or not steps_down(pose.z_m, steps[j + 1].z_m)):
+            return None
+        lifted, rate = heel_lift_motion(pose, t_s, steps[j].start_s + steps[j].single_support_s, steps[j].end_s,
+                                        self.toe_off_foot_length_m)
+        return lifted, foot_twist(lifted, rate)
 
     def _target_pose(self, plan: Plan, index: int | None, step_index: int, next_footstep: FootPose | None,
                      foot: FootState) -> FootPose:
