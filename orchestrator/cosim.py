@@ -17,20 +17,24 @@ replanning: ismpc.orchestrator.cosim_plan.
 fmu_dir None: the three FMUs are built once per process into a temporary folder.
 
 Agreement with InProcessChain (same scenario, same plant): the CoM trajectory,
-ZMP, forces, phases and footsteps are the same to rounding (1e-15 m seen; tests
-check 1e-9 on the first 4 s of every scenario file, longer where a command
-changes or an overhang is passed). Both plan online alike
-(ismpc.fmus.fmi_planner_online): the commands received so far, replanning from
-the feet on the ground after the overhang_margin_steps footsteps walked before
-them; in-process at each touchdown and at each command change, here at every
-step, which gives the same plan. The `replanned` flag of a touchdown comes one
-tick after InProcessChain's: the window changes at the tick after a touchdown
-(in-process: the plan for that tick is made at the touchdown tick); a command
-change is flagged at its tick by both. The kinematics FMU starts on the plant's
-start feet (plants.initial_feet of the first window) over the terrain, as the
-physics plant's in-process KinematicController; with the same plan and MPC
-outputs its joint targets are the in-process ones (1e-9 rad). Every planner
-and MPC setting has its FMI parameter; a value that would not reach the FMUs
+ZMP, forces, phases, footsteps and the previewed part of the plan are the same
+to rounding (over the whole of every scenario file on the point mass: CoM within
+5e-10 m, 1e-11 m but for run_ramps; tests check 1e-9 on the first 4 s of each,
+longer where a push, a command change or an overhang comes later). Both plan
+online alike (ismpc.fmus.fmi_planner_online): with the commands received so far,
+replanning from the feet on the ground after the overhang_margin_steps
+footsteps walked before them; in-process at each touchdown and each command
+change, here at every step, which gives the same plan. Only the footstep after
+the previewed steps may differ: in-process it may be missing, or carry the CoM
+height of an older plan whose end lay near it; the MPC does not reach it. The
+`replanned` flag of a touchdown comes one tick after InProcessChain's (the
+window changes at the tick after a touchdown; in-process the plan for that tick
+is made at the touchdown tick); a command change is flagged at its tick by both.
+The kinematics FMU starts on the plant's start feet (plants.initial_feet of the
+first window, CoM at its reference height) over the terrain, as the physics
+plant's in-process KinematicController; given the same CoM states its joint
+targets are the in-process ones (1e-14 rad on flat ground). Every planner and
+MPC setting has its FMI parameter; a value that would not reach the FMUs
 unchanged is refused with a ConfigError (cosim_params).
 """
 from __future__ import annotations

@@ -253,7 +253,7 @@ def test_every_scenario_file_runs_alike_through_the_fmus(path):
     for k, ((a, _, _), (b, _, window_b), plan_a) in enumerate(zip(ref_rows, rows, plans)):
         t = a.t_s
         # the steps the MPC previews (the footstep after them, which the preview does not
-        # reach, may be missing in-process, or carry the CoM height of an older plan)
+        # reach, may be missing in-process, or carry the CoM height of an older plan: cosim.py)
         window_a = [f for f in window(plan_a, t, horizon_s).footsteps if f.start_s <= t + horizon_s]
         window_fmu = [f for f in window_b.footsteps if f.start_s <= t + horizon_s]
         assert len(window_a) == len(window_fmu) and len(window_b.footsteps) <= N_PLAN, t
