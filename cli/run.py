@@ -12,8 +12,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="scenario YAML files (none: the embedded HRP-4 flat walk)")
     parser.add_argument("--plant", choices=("pybullet", "model"), default="pybullet",
                         help="pybullet (physics, default) or model (the MPC's point-mass VH-IP model)")
-    parser.add_argument("--controllers", choices=("inprocess", "fmu"), default="inprocess",
-                        help="run the planner/MPC/kinematics cores in-process or as FMUs loaded by FMPy")
+    parser.add_argument("--controllers", choices=("fmu", "inprocess"), default="fmu",
+                        help="fmu (default): co-simulate planner.fmu, mpc.fmu and kinematics.fmu with "
+                             "FMPy; inprocess: call the same cores directly (same trajectory, faster)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="override a scenario key after reading each file (value read as YAML)")
     parser.add_argument("--out", default="runs", help="folder of the run outputs (default: runs)")

@@ -126,10 +126,14 @@ class PybulletPhysicsPlant:
             slope = chain.plan.footsteps[out.next_footstep_index].slope_rad
             nxt = (r[0], r[1], r[2], r[3], slope)
         t_next = round(out.t_s + self.cfg.mpc.delta_s, 9)
-        side = out.support_side if out.support_side in ("left", "right", "both") else "both"
-        self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan, nxt,
-                                     PhaseInfo(out.phase, side, out.phase_time_left_s))
-        self.joint_targets = self.kin_out.joint_positions_rad
+        if "kinematics" in getattr(chain, "fmus", {}):   # co-simulation: kinematics.fmu gives the targets
+            self.kin_out = None
+            self.joint_targets = chain.joint_targets(out.t_s, out)
+        else:
+            side = out.support_side if out.support_side in ("left", "right", "both") else "both"
+            self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan, nxt,
+                                         PhaseInfo(out.phase, side, out.phase_time_left_s))
+            self.joint_targets = self.kin_out.joint_positions_rad
         self.sim.step(self.cfg.mpc.delta_s, self.joint_targets)
         self._last = self.sim.measure()
         self.t_s = t_next

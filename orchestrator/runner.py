@@ -19,6 +19,7 @@ from .criteria import RunRecord, evaluate_criteria, record_metrics
 from .log import McapLog
 from .log_topics import footstep_payload
 from .plants import make_plant
+from .quiet import native_stdout_to_stderr
 from .scenario_types import Scenario
 from .summary import build_summary, write_summary
 
@@ -96,8 +97,13 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
     with McapLog(log_path) as log:
         try:
             cfg = resolve(scenario, gui)
-            chain = make_chain(cfg, controllers, plant)
-            the_plant = make_plant(plant, cfg, chain.plan)
+            with native_stdout_to_stderr():   # PyBullet and the FMUs print at start-up
+                chain = make_chain(cfg, controllers, plant)
+                try:
+                    the_plant = make_plant(plant, cfg, chain.plan)
+                except BaseException:
+                    chain.close()
+                    raise
             delta = cfg.mpc.delta_s
             log.write("/run/info", 0.0, {"robot": scenario.robot, "name": scenario.name, "plant": plant,
                                          "foot_length_m": cfg.robot.foot_length_m,
@@ -138,8 +144,8 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
                     pred = (out.com_position_m, out.com_velocity_mps)
                     ps = the_plant.state()
                     log.write("/plant/state", the_plant.t_s, _plant_payload(ps))
-                    if the_plant.joint_targets is not None and hasattr(the_plant, "kin_out"):
-                        e = the_plant.kin_out.errors
+                    if the_plant.joint_targets is not None:
+                        e = getattr(getattr(the_plant, "kin_out", None), "errors", None)
                         log.write("/kinematics/command", the_plant.t_s, {
                             "joint_targets_rad": dict(the_plant.joint_targets),
                             "com_error_m": float(np.linalg.norm(e.com_m)) if hasattr(e, "com_m") else None,
