@@ -68,7 +68,13 @@ def fmu_step_rows(opts: BenchOptions) -> list[dict]:
     return rows
 
 
-SECTIONS: dict[str, list[RowFunction]] = {"mpc": [mpc_rows], "cosim": [fmu_step_rows]}
+def walking_rows(opts: BenchOptions) -> list[dict]:
+    from .bench_rtf import walking_rtf_rows
+
+    return walking_rtf_rows(opts)
+
+
+SECTIONS: dict[str, list[RowFunction]] = {"mpc": [mpc_rows], "cosim": [fmu_step_rows, walking_rows]}
 
 
 def register_rows(section: str, rows: RowFunction) -> None:
@@ -117,7 +123,8 @@ COLUMNS: dict[str, list[tuple[str, str, str]]] = {
               ("cpu_med", "cpu_median_ms", ".3f"), ("fmu_tick_med", "fmu_tick_median_ms", ".3f"),
               ("fmi_overhead_med", "fmi_overhead_median_ms", ".3f"),
               ("vs_in_process_med", "overhead_median_ms", ".3f"),
-              ("med/delta", "median_over_delta", ".3f"), ("max_com_diff_m", "max_com_diff_m", ".1e")],
+              ("med/delta", "median_over_delta", ".3f"), ("max_com_diff_m", "max_com_diff_m", ".1e"),
+              ("rtf", "real_time_factor", ".2f")],
 }
 
 
