@@ -52,6 +52,9 @@ def run_batch(requests: list[RunRequest], jobs: int = 1, stream=None) -> list[di
             print(f"[{i + 1}/{len(requests)}] running {req.scenario.name} ...", file=stream, flush=True)
             results[i] = run_one(req)
             _report(results[i], i + 1, len(requests), t0, stream)
+            if results[i].get("status") == "interrupted":   # a stop request ends the batch
+                print("interrupted: the remaining scenarios were not run", file=stream, flush=True)
+                break
     else:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
             futures = {pool.submit(run_one, req): i for i, req in enumerate(requests)}

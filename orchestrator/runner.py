@@ -5,6 +5,9 @@ or is interrupted (SIGINT/SIGTERM): the summary then says why.
 """
 from __future__ import annotations
 
+import contextlib
+import signal
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +35,24 @@ class RunResult:
     @property
     def passed(self) -> bool:
         return bool(self.summary["passed"])
+
+
+@contextlib.contextmanager
+def _stop_requests():
+    """SIGINT/SIGTERM during the loop only set a flag, checked once per tick, so that a stop
+    never lands inside an FMU call (pythonfmu would turn it into fmi2Fatal) and the run ends
+    as "interrupted" with its log and summary."""
+    requested: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield requested
+        return
+    previous = {sig: signal.signal(sig, lambda signum, frame: requested.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield requested
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _vec(a) -> list:
@@ -115,53 +136,59 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
             phase = None
             n_ticks = int(round(scenario.duration_s / delta))
             try:
-                for k in range(n_ticks):
-                    t = round(k * delta, 9)
-                    while pushes and pushes[0].t_s <= t + 1e-9:
-                        p = pushes.pop(0)
-                        the_plant.push(p.force_N, p.duration_s)
-                        log.write("/events", t, {"kind": "push", "detail": f"{list(p.force_N)} N for {p.duration_s} s",
-                                                 "data": {"force_N": list(p.force_N), "duration_s": p.duration_s}})
-                    ps = the_plant.state()   # after the pushes: a point-mass push acts at once
-                    if the_plant.kind == "model" or pred is None:
-                        com = ComState(ps.com_position_m, ps.com_velocity_mps)
-                    else:   # the MPC integrates its own model, pulled toward the measurement
-                        g = cfg.plant.com_filter_gain
-                        com = ComState(pred[0] + g * (ps.com_position_m - pred[0]),
-                                       pred[1] + g * (ps.com_velocity_mps - pred[1]))
-                    t0 = time.perf_counter()
-                    out, replanned = chain.tick(t, com)
-                    tick_ms.append((time.perf_counter() - t0) * 1e3)
-                    log.write("/mpc/output", t, _mpc_payload(out, tick_ms[-1]))
-                    if replanned:
-                        log.write("/planner/plan", t, _plan_payload(chain, t))
-                    if out.fallback:
-                        log.write("/events", t, {"kind": "qp_fallback", "detail": f"{out.fallback}: {out.qp_xy_status}"})
-                    if out.phase != phase:
-                        log.write("/events", t, {"kind": "phase_change", "detail": out.phase})
-                        phase = out.phase
-                    the_plant.step(out, chain)
-                    pred = (out.com_position_m, out.com_velocity_mps)
-                    ps = the_plant.state()
-                    log.write("/plant/state", the_plant.t_s, _plant_payload(ps))
-                    if the_plant.joint_targets is not None:
-                        e = getattr(getattr(the_plant, "kin_out", None), "errors", None)
-                        log.write("/kinematics/command", the_plant.t_s, {
-                            "joint_targets_rad": dict(the_plant.joint_targets),
-                            "com_error_m": float(np.linalg.norm(e.com_m)) if hasattr(e, "com_m") else None,
-                            "foot_error_m": None})
-                    ts.append(the_plant.t_s)
-                    coms.append(np.array(ps.com_position_m))
-                    zrefs.append(out.com_height_ref_m)
-                    vxs.append(chain.planner.commanded_vx_mps(t))
-                    overhang.append(bool(ps.overhang_contact))
-                    if on_progress is not None and k % 50 == 0:
-                        on_progress(the_plant.t_s, scenario.duration_s)
-                    if ps.fallen:
-                        fell_at, fall_reason = the_plant.t_s, ps.fall_reason
-                        log.write("/events", the_plant.t_s, {"kind": "fall", "detail": ps.fall_reason})
-                        status, reason = "fell", ps.fall_reason
-                        break
+                with _stop_requests() as stop:
+                    for k in range(n_ticks):
+                        if stop:
+                            name = signal.Signals(stop[0]).name
+                            status, reason = "interrupted", f"interrupted by {name} at t = {k * delta:.2f} s"
+                            log.write("/events", k * delta, {"kind": "error", "detail": reason})
+                            break
+                        t = round(k * delta, 9)
+                        while pushes and pushes[0].t_s <= t + 1e-9:
+                            p = pushes.pop(0)
+                            the_plant.push(p.force_N, p.duration_s)
+                            log.write("/events", t, {"kind": "push", "detail": f"{list(p.force_N)} N for {p.duration_s} s",
+                                                     "data": {"force_N": list(p.force_N), "duration_s": p.duration_s}})
+                        ps = the_plant.state()   # after the pushes: a point-mass push acts at once
+                        if the_plant.kind == "model" or pred is None:
+                            com = ComState(ps.com_position_m, ps.com_velocity_mps)
+                        else:   # the MPC integrates its own model, pulled toward the measurement
+                            g = cfg.plant.com_filter_gain
+                            com = ComState(pred[0] + g * (ps.com_position_m - pred[0]),
+                                           pred[1] + g * (ps.com_velocity_mps - pred[1]))
+                        t0 = time.perf_counter()
+                        out, replanned = chain.tick(t, com)
+                        tick_ms.append((time.perf_counter() - t0) * 1e3)
+                        log.write("/mpc/output", t, _mpc_payload(out, tick_ms[-1]))
+                        if replanned:
+                            log.write("/planner/plan", t, _plan_payload(chain, t))
+                        if out.fallback:
+                            log.write("/events", t, {"kind": "qp_fallback", "detail": f"{out.fallback}: {out.qp_xy_status}"})
+                        if out.phase != phase:
+                            log.write("/events", t, {"kind": "phase_change", "detail": out.phase})
+                            phase = out.phase
+                        the_plant.step(out, chain)
+                        pred = (out.com_position_m, out.com_velocity_mps)
+                        ps = the_plant.state()
+                        log.write("/plant/state", the_plant.t_s, _plant_payload(ps))
+                        if the_plant.joint_targets is not None:
+                            e = getattr(getattr(the_plant, "kin_out", None), "errors", None)
+                            log.write("/kinematics/command", the_plant.t_s, {
+                                "joint_targets_rad": dict(the_plant.joint_targets),
+                                "com_error_m": float(np.linalg.norm(e.com_m)) if hasattr(e, "com_m") else None,
+                                "foot_error_m": None})
+                        ts.append(the_plant.t_s)
+                        coms.append(np.array(ps.com_position_m))
+                        zrefs.append(out.com_height_ref_m)
+                        vxs.append(chain.planner.commanded_vx_mps(t))
+                        overhang.append(bool(ps.overhang_contact))
+                        if on_progress is not None and k % 50 == 0:
+                            on_progress(the_plant.t_s, scenario.duration_s)
+                        if ps.fallen:
+                            fell_at, fall_reason = the_plant.t_s, ps.fall_reason
+                            log.write("/events", the_plant.t_s, {"kind": "fall", "detail": ps.fall_reason})
+                            status, reason = "fell", ps.fall_reason
+                            break
             finally:
                 try:
                     the_plant.close()

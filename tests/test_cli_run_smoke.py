@@ -78,3 +78,28 @@ def test_run_push_is_absorbed_only_with_footstep_adaptation(tmp_path, capsys):
     events = read_log(tmp_path / "b" / "run_push" / "log.mcap", topics=["/events"])["/events"]
     kinds = [e["kind"] for _, e in events]
     assert kinds.count("push") >= 1 and "fall" in kinds and kinds[-1] == "run_end"
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_stopped_run_leaves_a_valid_log_and_a_summary_saying_why(tmp_path, sig):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "ismpc.cli.main", "run", "--plant", "model",
+                             "--out", str(tmp_path), "--no-plots", "--set", "duration_s=120"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    log_path = tmp_path / "hrp4-walk-flat" / "log.mcap"
+    deadline = time.time() + 60
+    while (not log_path.exists() or log_path.stat().st_size < 200_000) and time.time() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(getattr(signal, sig))
+    proc.communicate(timeout=60)
+    assert proc.returncode == 1
+    s = json.loads((tmp_path / "hrp4-walk-flat" / "summary.json").read_text())
+    assert s["status"] == "interrupted" and sig in s["reason"] and not s["passed"]
+    assert 0 < s["metrics"]["sim_time_s"] < 120
+    log = read_log(log_path)                      # has its footer: read without recovery
+    assert len(log["/mpc/output"]) == pytest.approx(s["metrics"]["sim_time_s"] / 0.01, abs=1)
+    assert log["/events"][-1][1]["kind"] == "run_end"
