@@ -55,3 +55,34 @@ def test_hrp4_climbs_three_008_m_steps_from_a_velocity_command(tmp_path, monkeyp
     heights = sorted({round(z, 2) for z, _ in landings})
     assert heights[:4] == [0.0, 0.08, 0.16, 0.24]
     assert max(abs(z - measured) for z, measured in landings) < 0.01
+
+
+OVERHANG = Path(__file__).resolve().parents[1] / "scenarios" / "hrp4_overhang.yaml"
+
+
+def test_hrp4_crouches_under_the_overhang_and_stands_up_past_it(tmp_path, monkeypatch):
+    """scenarios/hrp4_overhang.yaml in PyBullet: the upright head (1.445 m) would hit the 1.40 m
+    overhang bottom; the robot walks under it at h = 0.65 m and stands up again past it."""
+    com = []
+
+    class RecordingPlant(PybulletPhysicsPlant):
+        def step(self, out, chain):
+            super().step(out, chain)
+            com.append(np.array(self._last.com_position_m))
+
+    monkeypatch.setattr(runner, "make_plant", lambda kind, cfg, plan: RecordingPlant(cfg, plan)
+                        if kind == "pybullet" else make_plant(kind, cfg, plan))
+    scenario = parse_scenario(OVERHANG.read_text())
+    (overhang,) = scenario.terrain.overhangs
+    bottom_m = overhang.z_m[0]
+    summary = runner.run_scenario(scenario, tmp_path, plant="pybullet").summary
+    assert summary["passed"], summary
+    com = np.array(com)
+    head_above_com_m = 1.445 - 0.760        # robots/hrp4/robot.yaml: head top and CoM in the stance
+    assert com[0, 2] + head_above_com_m > bottom_m + 0.03      # standing upright it would hit
+    under = (com[:, 0] > overhang.x_m[0]) & (com[:, 0] < overhang.x_m[1])
+    assert under.any()
+    assert com[under, 2].max() + head_above_com_m < bottom_m   # crouched, the head passes below
+    assert com[under, 2].min() == pytest.approx(0.65, abs=0.02)
+    assert com[-1, 0] > overhang.x_m[1] + 0.5                   # past it, standing up again
+    assert com[-1, 2] == pytest.approx(0.76, abs=0.02)
