@@ -14,6 +14,12 @@ import numpy as np
 from ...fmus.common.errors import ConfigError
 from ...robots import RobotSpec
 
+# Torsional friction coefficient of the soles (PyBullet spinningFriction, m: the friction torque
+# about the contact normal per newton of normal force). Without it a sole in contact resists
+# yaw only through its contact points' lateral friction, and each lift-off of the other foot
+# spins the stance foot by 7-17 deg on a staircase; with 0.5 it stays within about 3.5 deg.
+SOLE_SPINNING_FRICTION_M = 0.5
+
 
 @dataclass(frozen=True)
 class RobotBody:
@@ -57,7 +63,8 @@ def load_body(client, spec: RobotSpec) -> RobotBody:
     feet = {side: parents[link_index[frame]]
             for side, frame in (("left", spec.left_sole_frame), ("right", spec.right_sole_frame))}
     for foot in feet.values():
-        client.changeDynamics(body, foot, lateralFriction=1.0)
+        client.changeDynamics(body, foot, lateralFriction=1.0,
+                              spinningFriction=SOLE_SPINNING_FRICTION_M)
     return RobotBody(body, joint_index, link_index, {v: k for k, v in link_index.items()},
                      np.array(masses), (dyn[3], dyn[4]), feet,
                      np.array([efforts[name] for name in spec.joint_names]))
