@@ -11,6 +11,10 @@
 #   top       [1.833, 2.961]                   z = 0.24 (four footsteps)
 #   steps down [2.961, 3.525], [3.525, 4.089]  z = 0.16, 0.08
 #   floor     x > 4.089 m          z = 0 (reached at t ~ 15 s)
+# The reference CoM height is 0.68 m, below the 0.76 m stance, so that the stance knee can bend
+# further when the CoM goes down a riser; the swing apex is 0.09 m above the higher tread.
+# In PyBullet the robot climbs, crosses the top tread and takes the first steps down; it still
+# falls at 14.3 s, pitching forward over the stance foot on the last tread (z = 0.08 m).
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: up, across and down without a fall (a toe caught on a riser or a missed
@@ -24,6 +28,7 @@
 name: hrp4_stairs
 robot: hrp4
 duration_s: 18.0
+com_height_m: 0.68           # below the stance 0.76 m: knee room for the steps down
 
 terrain:
   patches:
@@ -37,6 +42,9 @@ terrain:
 
 command:
   - {t_s: 0.0, vx_mps: 0.3}
+
+planner:
+  swing_height_m: 0.09         # swing apex above the higher tread: toes clear the risers
 
 criteria:
   no_fall: true

@@ -24,7 +24,8 @@ TOP_Z_M = 0.24
 def _climb_text() -> str:
     text = STAIRS.read_text()
     head, _, _ = text.partition("criteria:")
-    head = head.replace("duration_s: 18.0", f"duration_s: 9.0\ncom_height_m: {COM_HEIGHT_M}")
+    assert f"com_height_m: {COM_HEIGHT_M}" in head
+    head = head.replace("duration_s: 18.0", "duration_s: 9.0")
     return head + "criteria:\n  no_fall: true\n  max_com_height_error_m: 0.05\n"
 
 
