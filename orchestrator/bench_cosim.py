@@ -19,7 +19,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from ismpc.fmus.common.errors import IsmpcError
+from .cosim_slave import CosimError
 from ismpc.fmus.fmi_plan_codec import encode_plan, plan_variables
 from ismpc.fmus.mpc import ComState, IsMpc
 from ismpc.fmus.planner import window
@@ -30,10 +30,6 @@ _COM_OUT = ("com_ref_x_m", "com_ref_y_m", "com_ref_z_m",
             "com_ref_vx_mps", "com_ref_vy_mps", "com_ref_vz_mps")
 _COM_IN = ("com_x_m", "com_y_m", "com_z_m", "com_vx_mps", "com_vy_mps", "com_vz_mps")
 _TYPES = ("Real", "Integer", "Boolean")
-
-
-class CosimError(IsmpcError):
-    """An FMU call failed during the co-simulation benchmark."""
 
 
 class FmuSlave:
