@@ -55,18 +55,14 @@ def _stop_requests():
             signal.signal(sig, handler)
 
 
-def _vec(a) -> list:
-    return [None if not np.isfinite(v) else float(v) for v in np.asarray(a, dtype=float).ravel()]
-
-
 def _mpc_payload(out, tick_ms: float) -> dict:
     nxt = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}.get(out.next_footstep_index)
     return {
-        "com_position_m": _vec(out.com_position_m), "com_velocity_mps": _vec(out.com_velocity_mps),
-        "com_acceleration_mps2": _vec(out.com_acceleration_mps2), "zmp_m": _vec(out.zmp_m),
+        "com_position_m": out.com_position_m, "com_velocity_mps": out.com_velocity_mps,
+        "com_acceleration_mps2": out.com_acceleration_mps2, "zmp_m": out.zmp_m,
         "f_z_N": out.f_z_N, "lambda_1ps2": out.lambda_1ps2, "com_height_ref_m": out.com_height_ref_m,
         "phase": out.phase, "support_side": out.support_side, "phase_time_left_s": out.phase_time_left_s,
-        "next_footstep_m": _vec(nxt[:3]) if nxt is not None else None,
+        "next_footstep_m": nxt[:3] if nxt is not None else None,
         "next_footstep_yaw_rad": float(nxt[3]) if nxt is not None else None,
         "qp_z_status": out.qp_z_status, "qp_xy_status": out.qp_xy_status,
         "fallback": bool(out.fallback), "fallback_kind": out.fallback, "tick_ms": tick_ms,
@@ -85,12 +81,12 @@ def _plan_payload(chain, t_s: float) -> dict:
 
 
 def _plant_payload(ps) -> dict:
-    return {"com_position_m": _vec(ps.com_position_m), "com_velocity_mps": _vec(ps.com_velocity_mps),
-            "base_position_m": _vec(ps.base_position_m) if ps.base_position_m is not None else [None] * 3,
-            "base_orientation_quat_xyzw": _vec(ps.base_orientation_quat_xyzw)
+    return {"com_position_m": ps.com_position_m, "com_velocity_mps": ps.com_velocity_mps,
+            "base_position_m": ps.base_position_m if ps.base_position_m is not None else [None] * 3,
+            "base_orientation_quat_xyzw": ps.base_orientation_quat_xyzw
             if ps.base_orientation_quat_xyzw is not None else [None] * 4,
             "left_force_N": ps.left_force_N, "right_force_N": ps.right_force_N,
-            "zmp_measured_m": _vec(ps.zmp_m) if ps.zmp_m is not None and np.all(np.isfinite(ps.zmp_m)) else None,
+            "zmp_measured_m": ps.zmp_m if ps.zmp_m is not None and np.all(np.isfinite(ps.zmp_m)) else None,
             "joint_positions_rad": ps.joint_positions_rad or {}}
 
 

@@ -10,7 +10,7 @@ from ..common.plan import Plan
 from .boxqp import solve_box_qp
 from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
-from .qp import Solution, make_backend
+from .qp import make_backend
 from .timeline import FLIGHT, PHASE_NAMES, sample_plan
 from .vertical import VerticalModel, build_qp_z, vertical_prediction
 
@@ -127,7 +127,6 @@ class IsMpc:
         acc_xy = lam0 * (pos[:2] - np.array([zx, zy])) + g_tan
         a_z = g * w[0] - self.vmodel.gravity_normal(tl)[0]
 
-        F = p.max_footsteps
         fv = hp.fvars
         steps = tl.footsteps
         fxy = fv.xy_m.copy()

@@ -64,7 +64,6 @@ class ProxQpWorkspace:
         self._qps: dict[tuple[int, int, int], object] = {}
 
     def solve(self, p: Problem) -> Solution:
-        proxqp = self._proxqp
         key = (p.n, p.A.shape[0], p.C.shape[0])
         t0 = time.perf_counter()
         qp = self._qps.get(key)
