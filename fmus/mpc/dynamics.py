@@ -17,22 +17,29 @@ def interval_matrices(lambda_1ps2: np.ndarray, delta_s: float) -> tuple[np.ndarr
     """Phi (N,2,2), B (N,2), D (N,2) for each lambda in lambda_1ps2 (1/s^2), interval delta_s (s)."""
     lam = np.asarray(lambda_1ps2, dtype=float)
     n = lam.shape[0]
-    support = lam > _LAMBDA_FLIGHT
-    omega = np.sqrt(np.where(support, lam, 1.0))
+    flight = lam <= _LAMBDA_FLIGHT
+    any_flight = bool(flight.any())
+    omega = np.sqrt(np.where(flight, 1.0, lam) if any_flight else lam)
     ch = np.cosh(omega * delta_s)
     sh = np.sinh(omega * delta_s)
+    sh_over = sh / omega
+    sh_times = sh * omega
     phi = np.empty((n, 2, 2))
-    phi[:, 0, 0] = np.where(support, ch, 1.0)
-    phi[:, 0, 1] = np.where(support, sh / omega, delta_s)
-    phi[:, 1, 0] = np.where(support, sh * omega, 0.0)
-    phi[:, 1, 1] = phi[:, 0, 0]
+    phi[:, 0, 0] = ch
+    phi[:, 0, 1] = sh_over
+    phi[:, 1, 0] = sh_times
+    phi[:, 1, 1] = ch
     b = np.empty((n, 2))
-    b[:, 0] = np.where(support, 1.0 - ch, 0.0)
-    b[:, 1] = np.where(support, -sh * omega, 0.0)
+    b[:, 0] = 1.0 - ch
+    b[:, 1] = -sh_times
     d = np.empty((n, 2))
     # integral of Phi(delta - s) (0, 1)^T ds over the interval
-    d[:, 0] = np.where(support, (ch - 1.0) / np.where(support, lam, 1.0), 0.5 * delta_s**2)
-    d[:, 1] = np.where(support, sh / omega, delta_s)
+    d[:, 0] = (ch - 1.0) / (omega * omega)
+    d[:, 1] = sh_over
+    if any_flight:   # ballistic intervals
+        phi[flight] = ((1.0, delta_s), (0.0, 1.0))
+        b[flight] = 0.0
+        d[flight] = (0.5 * delta_s**2, delta_s)
     return phi, b, d
 
 
@@ -57,20 +64,19 @@ def stability_row(phi: np.ndarray, b: np.ndarray, d: np.ndarray, omega_lip: floa
     The product Phi(t_{k+C}, t_{k+i+1}) multiplies the input of interval i.
     """
     n = phi.shape[0]
-    # suffix products T_i = Phi_{n-1} ... Phi_i by a log-depth scan (7 batched 2x2 products
-    # for n = 70 instead of n sequential ones)
-    T = phi.copy()
-    span = 1
-    while span < n:
-        T[:-span] = T[span:] @ T[:-span]
-        span *= 2
-    g_row = np.array([1.0, 1.0 / omega_lip])
-    after = np.empty((n, 2))
-    after[:-1] = g_row @ T[1:]      # G Phi(t_{k+C}, t_{k+i+1})
-    after[-1] = g_row
-    c_state = g_row @ T[0]          # G Phi(t_{k+C}, t_k)
-    c_zmp = np.einsum("ij,ij->i", after, b)
-    c_dist = np.einsum("ij,ij->i", after, d)
+    # the row G Phi_{n-1} ... Phi_{i+1} for i = n-1 .. 0 by the backward recursion
+    # r <- r Phi_i on plain floats (cheaper than any batched product at this size)
+    p00, p01, p10 = phi[:, 0, 0].tolist(), phi[:, 0, 1].tolist(), phi[:, 1, 0].tolist()
+    r0, r1 = 1.0, 1.0 / omega_lip
+    rows = [None] * n
+    for i in range(n - 1, -1, -1):
+        rows[i] = (r0, r1)
+        c = p00[i]      # Phi_i = [[c, s / w], [w s, c]]
+        r0, r1 = r0 * c + r1 * p10[i], r0 * p01[i] + r1 * c
+    after = np.array(rows)
+    c_state = np.array([r0, r1])    # G Phi(t_{k+C}, t_k)
+    c_zmp = after[:, 0] * b[:, 0] + after[:, 1] * b[:, 1]
+    c_dist = after[:, 0] * d[:, 0] + after[:, 1] * d[:, 1]
     return c_zmp, c_state, c_dist
 
 

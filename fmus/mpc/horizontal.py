@@ -66,8 +66,12 @@ class HorizontalProblem:
     first_interval: tuple     # (Phi, B, D) of the interval [t_k, t_k + delta], for the prediction
 
 
-def _rot_rows(yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    return np.cos(yaw), np.sin(yaw)
+def _rotated(tl: Timeline, support: np.ndarray, footstep_yaws: list[float]) -> bool:
+    """True when some region of the problem is rotated off the world axes (x and y couple)."""
+    if not any(footstep_yaws) and not any(f.yaw_rad for f in tl.footsteps):
+        return False     # every orientation is exactly zero
+    yaws = np.concatenate([tl.yaw_rad[:len(support)][support], footstep_yaws])
+    return bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
 
 
 def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_m: float,
@@ -132,8 +136,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     M[ar, ar] = 1.0
     M[:, C:] = -WvC
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
-    yaws = np.concatenate([tl.yaw_rad[:C][support], [steps[j].yaw_rad for j in fv.indices]])
-    coupled = bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
+    coupled = _rotated(tl, support, [steps[j].yaw_rad for j in fv.indices])
 
     # ground patch (14) and swing foot (16) as bounds on the footsteps (world frame)
     Cb = np.zeros((2 * F, 2 * n1))
@@ -201,17 +204,24 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
                 - c_state @ np.asarray(x_0, dtype=float) - c_dist @ gt[:C])
 
     if not coupled:   # the paper's QP-x and QP-y
+        Cb_Ck = [np.vstack([Cb[k * F:(k + 1) * F], Ck[k * F:(k + 1) * F]]) for k in (0, 1)]
         axes = []
         for k in (0, 1):
             sl = slice(k * n1, (k + 1) * n1)
             rk = slice(k * F, (k + 1) * F)
-            shift = c_xy[:C, k]
-            lz = np.where(support, shift - half[k], -INF)
-            uz = np.where(support, shift + half[k], INF)
+            rows_k = np.zeros((C + 2 * F, n1))
+            rows_k[:C] = M
+            rows_k[C:] = Cb_Ck[k][:, sl]
+            lo_k = np.empty(C + 2 * F)
+            hi_k = np.empty(C + 2 * F)
+            lo_k[:C] = c_xy[:C, k] - half[k]
+            hi_k[:C] = c_xy[:C, k] + half[k]
+            lo_k[:C][~support] = -INF
+            hi_k[:C][~support] = INF
+            lo_k[C:C + F], lo_k[C + F:] = lb[rk], lk[rk]
+            hi_k[C:C + F], hi_k[C + F:] = ub[rk], uk[rk]
             axes.append(Problem(H=H1, g=qs[k], A=A[k:k + 1, sl], b=b[k:k + 1],
-                                C=np.vstack([M, Cb[rk, sl], Ck[rk, sl]]),
-                                l=np.concatenate([lz, lb[rk], lk[rk]]),
-                                u=np.concatenate([uz, ub[rk], uk[rk]])))
+                                C=rows_k, l=lo_k, u=hi_k))
         return HorizontalProblem(None, tuple(axes), fv, False, omega, (phi[0], B[0], D[0]))
     cz, sz = np.cos(tl.yaw_rad[:C]), np.sin(tl.yaw_rad[:C])
     Cz = np.block([[cz[:, None] * M, sz[:, None] * M], [-sz[:, None] * M, cz[:, None] * M]])

@@ -75,31 +75,84 @@ def _window(plan: Plan, t0_s: float, t1_s: float) -> tuple[int, tuple[Footstep, 
     return lo, plan.footsteps[lo:hi]
 
 
-def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
-    """Sample the plan at t_k + i delta for i = 0..n_samples."""
-    t = t_k_s + delta_s * np.arange(n_samples + 1)
-    first, window = _window(plan, t_k_s, float(t[-1]))
-    steps = _padded(window, float(t[-1]))
-    start = np.array([f.start_s for f in steps])
-    ss = np.array([f.single_support_s for f in steps])
-    tr = np.array([f.transition_s for f in steps])
-    run = np.array([f.mode == "run" for f in steps])
-    z = np.array([f.z_m for f in steps])
-    h = np.array([f.com_height_m for f in steps])
+@dataclass(frozen=True)
+class _WindowArrays:
+    """Per-footstep arrays of a (padded) window: they change only when the window does."""
+
+    steps: tuple[Footstep, ...]
+    start: np.ndarray
+    ss: np.ndarray
+    tr: np.ndarray
+    z: np.ndarray
+    h: np.ndarray
+    yaw: np.ndarray
+    slope: np.ndarray
+    inv_tr: np.ndarray            # 1 / transition_s (large for a zero transition)
+    transition_phase: np.ndarray  # FLIGHT or DOUBLE: the phase after each single support
+    dz: np.ndarray                # z, h, yaw of footstep j + 1 less those of j (0 for the last)
+    dh: np.ndarray
+    dyaw: np.ndarray
+
+
+def _window_arrays(steps: tuple[Footstep, ...]) -> _WindowArrays:
     yaw = np.array([f.yaw_rad for f in steps])
     if np.any(np.abs(np.diff(yaw)) > np.pi):
         yaw = np.unwrap(yaw)
-    slope = np.array([f.slope_rad for f in steps])
+    tr = np.array([f.transition_s for f in steps])
+    run = np.array([f.mode == "run" for f in steps])
+    z, h = np.array([f.z_m for f in steps]), np.array([f.com_height_m for f in steps])
+    return _WindowArrays(
+        steps=steps, start=np.array([f.start_s for f in steps]),
+        ss=np.array([f.single_support_s for f in steps]), tr=tr, z=z, h=h,
+        yaw=yaw, slope=np.array([f.slope_rad for f in steps]),
+        inv_tr=1.0 / np.maximum(tr, _EPS_S), transition_phase=np.where(run, FLIGHT, DOUBLE),
+        dz=_to_next(z), dh=_to_next(h), dyaw=_to_next(yaw))
 
-    j = np.clip(np.searchsorted(start, t + _EPS_S, side="right") - 1, 0, len(steps) - 2)
+
+def _to_next(v: np.ndarray) -> np.ndarray:
+    """v[j + 1] - v[j] for each j, 0 for the last."""
+    return np.append(np.diff(v), 0.0)
+
+
+_arrays_of: dict[tuple[Footstep, ...], _WindowArrays] = {}   # by window content (small, bounded)
+
+
+def _arrays(window: tuple[Footstep, ...], t_end_s: float) -> _WindowArrays:
+    if window[-1].end_s <= t_end_s + _EPS_S:     # padded to the horizon end: not kept
+        return _window_arrays(_padded(window, t_end_s))
+    arrays = _arrays_of.get(window)
+    if arrays is None:
+        if len(_arrays_of) >= 16:
+            _arrays_of.clear()
+        arrays = _arrays_of[window] = _window_arrays(_padded(window, t_end_s))
+    return arrays
+
+
+def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
+    """Sample the plan at t_k + i delta for i = 0..n_samples."""
+    t = t_k_s + delta_s * np.arange(n_samples + 1)
+    t_end = float(t[-1])
+    first, window = _window(plan, t_k_s, t_end)
+    a = _arrays(window, t_end)
+    start, ss, tr = a.start, a.ss, a.tr
+
+    j = np.searchsorted(start, t + _EPS_S, side="right")
+    j -= 1
+    np.maximum(j, 0, out=j)
+    np.minimum(j, len(start) - 2, out=j)
     tau = t - start[j]
-    in_single = tau < ss[j] - _EPS_S
-    slide = np.where(in_single, 0.0, np.clip((tau - ss[j]) / np.maximum(tr[j], _EPS_S), 0.0, 1.0))
-    phase = np.where(in_single, SINGLE, np.where(run[j], FLIGHT, DOUBLE))
-    z_mc = (1 - slide) * z[j] + slide * z[j + 1]
-    h_ref = (1 - slide) * h[j] + slide * h[j + 1]
-    yaw_mc = (1 - slide) * yaw[j] + slide * yaw[j + 1]
-    slope_s = np.where(phase == SINGLE, slope[j], 0.0)
+    ss_j = ss[j]
+    in_single = tau < ss_j - _EPS_S
+    slide = (tau - ss_j) * a.inv_tr[j]
+    np.maximum(slide, 0.0, out=slide)
+    np.minimum(slide, 1.0, out=slide)
+    slide[in_single] = 0.0
+    phase = a.transition_phase[j]
+    phase[in_single] = SINGLE
+    z_mc = a.z[j] + slide * a.dz[j]
+    h_ref = a.h[j] + slide * a.dh[j]
+    yaw_mc = a.yaw[j] + slide * a.dyaw[j]
+    slope_s = np.where(in_single, a.slope[j], 0.0)
 
     j0 = j[0]
     if in_single[0]:
@@ -108,4 +161,4 @@ def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Tim
         left = start[j0] + ss[j0] + tr[j0] - t_k_s
     return Timeline(t_s=t, step=j, phase=phase, slide=slide, z_mc_m=z_mc, h_m=h_ref,
                     yaw_rad=yaw_mc, slope_rad=slope_s, time_left_s=float(max(left, 0.0)),
-                    footsteps=steps, first_index=first)
+                    footsteps=a.steps, first_index=first)
