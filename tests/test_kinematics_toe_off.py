@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from ismpc.fmus.kinematics.swing import FootPose, sole_rotation
-from ismpc.fmus.kinematics.toe_off import heel_lift_motion, heel_lift_rad, pivot_on_toe, steps_down
+from ismpc.fmus.kinematics.toe_off import (heel_lift_motion, heel_lift_rad, heel_lift_start_s, pivot_on_toe,
+                                             steps_down)
 
 FOOT_M = 0.22
 
@@ -48,3 +49,24 @@ def test_only_a_step_down_lifts_the_heel():
     assert steps_down(0.16, 0.08)
     assert not steps_down(0.08, 0.16)
     assert not steps_down(0.0, 0.005)
+
+
+@pytest.mark.parametrize("yaw_rad", [0.0, 0.4])
+def test_the_heel_lifts_once_the_zmp_has_passed_the_toe_edge(yaw_rad):
+    rear = FootPose(1.0, 0.1, 0.16, yaw_rad, 0.0)
+    step_m = 0.282
+    front = rear.as_array()[:2] + step_m * np.array([math.cos(yaw_rad), math.sin(yaw_rad)])
+    start_s = heel_lift_start_s(rear, front[0], front[1], 2.0, 2.24, FOOT_M)
+    # the ZMP slides linearly from the rear centre to the front one: at start_s it is at the toe edge
+    zmp = rear.as_array()[:2] + (start_s - 2.0) / 0.24 * (front - rear.as_array()[:2])
+    np.testing.assert_allclose(zmp, _edge_m(rear, +1)[:2], atol=1e-12)
+    assert 2.0 < start_s < 2.24
+    # a sideways offset of the front foot does not move the instant: only the way ahead counts
+    side = np.array([-math.sin(yaw_rad), math.cos(yaw_rad)]) * 0.25
+    assert heel_lift_start_s(rear, *(front + side), 2.0, 2.24, FOOT_M) == pytest.approx(start_s)
+
+
+def test_no_heel_lift_while_the_zmp_stays_on_the_rear_sole():
+    rear = FootPose(1.0, 0.0, 0.16)
+    assert heel_lift_start_s(rear, 1.0 + 0.4 * FOOT_M, 0.25, 2.0, 2.24, FOOT_M) is None   # short of the toe
+    assert heel_lift_start_s(rear, 0.8, 0.25, 2.0, 2.24, FOOT_M) is None                  # front behind

@@ -24,7 +24,7 @@ from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
-from ismpc.fmus.kinematics.toe_off import heel_lift_motion, steps_down
+from ismpc.fmus.kinematics.toe_off import heel_lift_motion, heel_lift_start_s, steps_down
 
 
 @dataclass(frozen=True)
@@ -263,13 +263,18 @@ class KinematicController:
 
     def _heel_lift(self, t_s: float, plan: Plan, schedule, side: str, pose: FootPose):
         """(pose, twist) of a rear foot lifting its heel in the double support before the CoM
-        steps down onto the front foot; None when the foot stays flat."""
+        steps down onto the front foot, once the ZMP has passed its toe edge; None when the foot
+        stays flat."""
         j, steps = schedule.step_index, plan.footsteps
         if (self.toe_off_foot_length_m is None or schedule.phase != "double" or j + 1 >= len(steps)
                 or steps[j].side != side or not steps_down(pose.z_m, steps[j + 1].z_m)):
             return None
-        lifted, rate = heel_lift_motion(pose, t_s, steps[j].start_s + steps[j].single_support_s, steps[j].end_s,
-                                        self.toe_off_foot_length_m)
+        front = self.state.feet["right" if side == "left" else "left"].pose   # landed: the ZMP slides there
+        start_s = heel_lift_start_s(pose, front.x_m, front.y_m, steps[j].start_s + steps[j].single_support_s,
+                                    steps[j].end_s, self.toe_off_foot_length_m)
+        if start_s is None:
+            return None
+        lifted, rate = heel_lift_motion(pose, t_s, start_s, steps[j].end_s, self.toe_off_foot_length_m)
         return lifted, foot_twist(lifted, rate)
 
     def _target_pose(self, plan: Plan, index: int | None, step_index: int, next_footstep: FootPose | None,

@@ -3,9 +3,15 @@
 Walking down a stair, the rear foot stays on the upper tread while the CoM moves forward and
 down over the front foot on the lower tread; with the sole flat this asks the rear ankle for
 more dorsiflexion than its limit, and the IK then misses the CoM. Lifting the heel, the sole
-pivoting about its toe edge, which stays on the tread, relieves the ankle. The pitch rises
-smoothly from 0 at the start of the double support to its maximum at its end, where the foot
-lifts off from the tilted pose and its swing brings the sole back flat for the landing.
+pivoting about its toe edge, which stays on the tread, relieves the ankle. A foot on its toe
+edge can bear the centre of pressure only there: the heel stays down while the MPC's ZMP
+(the moving constraint, sliding linearly from the rear footstep to the front one over the
+double support, paper section 5.1) is still behind the rear toe edge, and lifting it earlier
+tips the whole robot backward about that edge, the front foot unloaded (in PyBullet a lift
+from the start of the double support rocked the robot by up to 10 deg and it fell on the
+second step down). The pitch rises smoothly from 0 when the ZMP passes the toe edge to its
+maximum at the end of the double support, where the foot lifts off from the tilted pose and
+its swing brings the sole back flat for the landing.
 
 The pitch is about the world y axis, represented as a (negative) ``slope_rad`` of the foot pose
 (``swing.sole_rotation``): exact for feet heading along x, as on a staircase along x, and
@@ -53,6 +59,19 @@ def heel_lift_motion(pose: FootPose, t_s: float, start_s: float, end_s: float, f
     dt_s = 1e-5
     ahead = pivot_on_toe(pose, heel_lift_rad(t_s + dt_s, start_s, end_s, max_rad), foot_length_m)
     return lifted, (ahead.as_array() - lifted.as_array()) / dt_s
+
+
+def heel_lift_start_s(rear: FootPose, front_x_m: float, front_y_m: float, start_s: float, end_s: float,
+                      foot_length_m: float) -> float | None:
+    """Instant (s) in the double support [start_s, end_s] at which the ZMP, sliding linearly from
+    the rear sole centre to the front footstep (x, y in m), passes the rear sole's toe edge
+    (foot_length_m / 2 ahead of its centre along its heading); None when it stays on the rear
+    sole (the front footstep is not ahead of the toe edge)."""
+    ahead_m = ((front_x_m - rear.x_m) * math.cos(rear.yaw_rad) + (front_y_m - rear.y_m) * math.sin(rear.yaw_rad))
+    fraction = 0.5 * foot_length_m / ahead_m if ahead_m > 0.0 else math.inf
+    if not fraction < 1.0 or end_s <= start_s:
+        return None
+    return start_s + fraction * (end_s - start_s)
 
 
 def steps_down(from_z_m: float, to_z_m: float) -> bool:
