@@ -1,9 +1,8 @@
 """HRP-4 on the staircase of scenarios/hrp4_stairs.yaml in PyBullet, through the scenario runner.
 
-What passes: the climb. From the 0.3 m/s velocity command the planner puts one footstep of each
-foot on every tread; the robot climbs the three 0.08 m risers to the top tread (z = 0.24 m) and
-walks on it. The descent does not pass yet (the robot falls on the last treads down, see
-the scenario file), so this test stops on the top tread at 9 s.
+From the 0.3 m/s velocity command the planner puts one footstep of each foot on every tread; the
+robot climbs the three 0.08 m risers to the top tread (z = 0.24 m), walks on it, descends the
+three risers and walks on the floor past them, without a fall.
 """
 from __future__ import annotations
 
@@ -18,19 +17,19 @@ from ismpc.orchestrator.scenario import parse_scenario
 
 STAIRS = Path(__file__).resolve().parents[1] / "scenarios" / "hrp4_stairs.yaml"
 COM_HEIGHT_M = 0.68
-TOP_Z_M = 0.24
+LAST_RISER_X_M = 4.089
+TREADS_M = [0.0, 0.08, 0.16, 0.24, 0.16, 0.08, 0.0]     # up, the top, down, the floor
 
 
-def _climb_text() -> str:
+def _stairs_text() -> str:
     text = STAIRS.read_text()
     head, _, _ = text.partition("criteria:")
-    assert f"com_height_m: {COM_HEIGHT_M}" in head
-    head = head.replace("duration_s: 18.0", "duration_s: 9.0")
+    assert f"com_height_m: {COM_HEIGHT_M}" in head and "duration_s: 18.0" in head
     return head + "criteria:\n  no_fall: true\n  max_com_height_error_m: 0.05\n"
 
 
-def test_hrp4_climbs_three_008_m_steps_from_a_velocity_command(tmp_path, monkeypatch):
-    com, landings = [], []
+def test_hrp4_walks_up_and_down_three_008_m_steps_from_a_velocity_command(tmp_path, monkeypatch):
+    com, landings, tilts_rad = [], [], []
 
     class RecordingPlant(PybulletPhysicsPlant):
         def step(self, out, chain):
@@ -39,23 +38,32 @@ def test_hrp4_climbs_three_008_m_steps_from_a_velocity_command(tmp_path, monkeyp
             com.append(np.array(self._last.com_position_m))
             now = (self.kin_out.left_on_ground, self.kin_out.right_on_ground)
             for i, frame in enumerate((self.sim.spec.left_sole_frame, self.sim.spec.right_sole_frame)):
-                if now[i] and not before[i]:
-                    target = self.kin_out.left_sole if i == 0 else self.kin_out.right_sole
-                    state = self.sim.client.getLinkState(self.sim.body.body_id, self.sim.body.link_index[frame])
+                if not now[i]:
+                    continue
+                target = self.kin_out.left_sole if i == 0 else self.kin_out.right_sole
+                state = self.sim.client.getLinkState(self.sim.body.body_id, self.sim.body.link_index[frame])
+                measured = np.array(self.sim.client.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+                normal = measured[:, 2] @ target.rotation()[:, 2]        # cos of the sole's tilt
+                tilts_rad.append(float(np.arccos(min(1.0, normal))))
+                if not before[i]:
                     landings.append((target.z_m, float(state[4][2])))
 
     monkeypatch.setattr(runner, "make_plant", lambda kind, cfg, plan: RecordingPlant(cfg, plan)
                         if kind == "pybullet" else make_plant(kind, cfg, plan))
-    summary = runner.run_scenario(parse_scenario(_climb_text()), tmp_path, plant="pybullet").summary
+    summary = runner.run_scenario(parse_scenario(_stairs_text()), tmp_path, plant="pybullet").summary
     assert summary["passed"], summary
     com = np.array(com)
-    # on the top tread at the reference height above it, well past the last riser (x = 1.833 m)
-    assert com[-1, 2] == pytest.approx(TOP_Z_M + COM_HEIGHT_M, abs=0.02)
-    assert com[-1, 0] > 2.0
-    # every tread was stepped on, each sole landing where planned (within 1 cm of its height)
-    heights = sorted({round(z, 2) for z, _ in landings})
-    assert heights[:4] == [0.0, 0.08, 0.16, 0.24]
+    # on the floor past the last riser, at the reference height above it
+    assert com[-1, 0] > LAST_RISER_X_M + 0.5
+    assert com[-1, 2] == pytest.approx(COM_HEIGHT_M, abs=0.02)
+    assert com[:, 2].max() == pytest.approx(0.24 + COM_HEIGHT_M, abs=0.02)   # over the top tread
+    # every tread stepped on, up and then down, each sole landing where planned (within 1 cm)
+    visited = [z for k, (z, _) in enumerate(landings) if k == 0 or abs(z - landings[k - 1][0]) > 1e-6]
+    assert np.allclose(visited, TREADS_M, atol=1e-6), visited
     assert max(abs(z - measured) for z, measured in landings) < 0.01
+    # the soles on the ground keep their planned tilt (flat, or the heel lift): the robot does not
+    # rock about a sole edge (a tip about the stance toe of 10 deg preceded a fall on the way down)
+    assert max(tilts_rad) < np.radians(2.0)
 
 
 OVERHANG = Path(__file__).resolve().parents[1] / "scenarios" / "hrp4_overhang.yaml"
