@@ -19,8 +19,13 @@ from ismpc.robots import load_robot
 PHASE_CODES = {"single": 0, "double": 1, "flight": 2}
 SUPPORT_CODES = {"both": 0, "left": 1, "right": 2, "none": 3}
 FALLBACK_CODES = {"": 0, "relaxed_stability": 1, "shifted_previous": 2}
-QP_SOLVED = ("PROXQP_SOLVED", "solved")    # status strings of the QP backends that mean solved
+QP_SOLVED = ("PROXQP_SOLVED", "BOXQP_SOLVED", "ACTIVESET_SOLVED", "solved")  # statuses meaning solved
 _AXES = ("x", "y", "z")
+
+
+def _solved(status: str) -> bool:
+    """A status of the MPC's QPs (per-axis statuses separated by spaces) means all solved."""
+    return all(part in QP_SOLVED for part in status.split())
 
 
 def _xyz(prefix: str, suffix: str, causality: str, unit: str, text: str, start=None) -> list[FmiVar]:
@@ -209,8 +214,8 @@ def output_values(out: MpcOutput, plan_values: Mapping[str, Any], fallback_count
         nxt = [v[f"footstep[{j}].{f}"] for f in ("x_m", "y_m", "z_m", "yaw_rad")]
     v.update(next_footstep_x_m=float(nxt[0]), next_footstep_y_m=float(nxt[1]),
              next_footstep_z_m=float(nxt[2]), next_footstep_yaw_rad=float(nxt[3]))
-    v.update(qp_z_status=0 if out.qp_z_status in QP_SOLVED else 1,
-             qp_xy_status=0 if out.qp_xy_status in QP_SOLVED else 1,
+    v.update(qp_z_status=0 if _solved(out.qp_z_status) else 1,
+             qp_xy_status=0 if _solved(out.qp_xy_status) else 1,
              fallback_active=bool(out.fallback), fallback_kind=FALLBACK_CODES.get(out.fallback, 2),
              fallback_count=int(fallback_count), tick=int(tick),
              qp_z_ms=out.qp_z_ms, qp_xy_ms=out.qp_xy_ms, tick_ms=out.tick_ms)

@@ -88,3 +88,49 @@ def test_unknown_solver_is_a_clear_error():
 
     with pytest.raises(SolverError, match="not installed; available"):
         QpsolversBackend("no-such-solver")
+
+
+def _closed_loop_xy_problems(plan, duration_s, pushes=()):
+    """Every QP-xy problem (QP-x and QP-y, or the coupled one) a closed loop builds."""
+    from ismpc.fmus.mpc import controller
+
+    problems = []
+    real = controller.IsMpc._solve_xy
+
+    def spy(self, hp):
+        problems.extend([hp.problem] if hp.coupled else hp.axes)
+        return real(self, hp)
+
+    controller.IsMpc._solve_xy = spy
+    try:
+        mp.closed_loop(plan, P, duration_s, pushes=pushes)
+    finally:
+        controller.IsMpc._solve_xy = real
+    return problems
+
+
+def test_active_set_solver_is_exact_or_reports_failure():
+    """The default QP-xy path: whenever the active-set solver reports a solution it is daqp's
+    (another exact solver) to 1e-8 and meets every constraint; on problems with no solution it
+    reports failure. The pushes make ZMP rows active, so working sets are exercised."""
+    from ismpc.fmus.mpc.activeset import solve_active_set
+
+    daqp = QpsolversBackend("daqp")
+    problems = (_closed_loop_xy_problems(mp.run_flat(20), 5.0, pushes=[(3.0, (50.0, 75.0, 0.0), 0.1)])[::3]
+                + _closed_loop_xy_problems(mp.turning_walk(0.3), 4.0)[::7])
+    solved = with_active_rows = 0
+    for prob in problems:
+        ours, at_lo, at_hi = solve_active_set(prob)
+        ref = daqp.solve(prob)
+        if not ref.found:
+            assert not ours.found
+            continue
+        if ours.found:
+            solved += 1
+            with_active_rows += bool(at_lo.any() or at_hi.any())
+            np.testing.assert_allclose(ours.x, ref.x, atol=1e-8)
+            r = prob.C @ ours.x
+            assert np.all(r >= prob.l - 1e-9) and np.all(r <= prob.u + 1e-9)
+            np.testing.assert_allclose(prob.A @ ours.x, prob.b, atol=1e-8)
+    assert solved >= 0.9 * len(problems)
+    assert with_active_rows >= 5

@@ -11,8 +11,8 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
 
+from .activeset import factor_hessian, factor_solve
 from .qp import Problem, Solution
 
 
@@ -29,7 +29,7 @@ def _free_factor(H: np.ndarray, free: np.ndarray):
         return hit[1]
     if len(_factors) >= 256:
         _factors.clear()
-    factor = cho_factor(H[np.ix_(free, free)], check_finite=False)
+    factor = factor_hessian(H[np.ix_(free, free)])
     _factors[key] = (H, factor)
     return factor
 
@@ -53,7 +53,10 @@ def solve_box_qp(p: Problem, active_lo: np.ndarray | None = None, max_iter: int 
         free = ~fixed
         if free.any():
             rhs = -(g + H @ x)[free]       # x is zero on the free variables here
-            x[free] = cho_solve(_free_factor(H, free), rhs, check_finite=False)
+            factor = _free_factor(H, free)
+            if factor is None:
+                break
+            x[free] = factor_solve(factor, rhs)
         grad = H @ x + g
         lo_v = free & (x < l - tol)
         hi_v = free & (x > u + tol)

@@ -7,10 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..common.plan import Plan
+from .activeset import factor_hessian, solve_active_set
 from .boxqp import solve_box_qp
 from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
-from .qp import make_backend
+from .qp import INF, make_backend
 from .timeline import FLIGHT, PHASE_NAMES, sample_plan
 from .vertical import VerticalModel, build_qp_z, vertical_prediction
 
@@ -60,6 +61,8 @@ class MpcState:
     last_xy_solution: np.ndarray | None = None
     fallbacks: int = 0
     z_active_lo: np.ndarray | None = None      # QP-z samples at f_min last tick (active-set guess)
+    # QP-xy rows held at their lower / upper bound last tick, per problem ("x", "y", "xy")
+    xy_working: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     # last adapted position of each footstep the QP could move, by start_s: once a footstep
     # touches the ground this is where it stands
     adapted_xy: dict[float, tuple[float, float]] = field(default_factory=dict)
@@ -168,6 +171,24 @@ class IsMpc:
             zmp_prediction_m=zmp_pred, z_prediction_m=vpred.z_m,
         )
 
+    def _solve_exact(self, name: str, prob, factor):
+        """The active-set solution from last tick's working rows, shifted by one ZMP sample."""
+        guess = self.state.xy_working.get(name)
+        finite_lo, finite_hi = prob.l > -INF / 2, prob.u < INF / 2
+        if guess is not None and guess[0].shape[0] == prob.C.shape[0]:
+            zmp_rows = self.params.C
+            lo, hi = (np.concatenate([w[1:zmp_rows], w[zmp_rows - 1:]]) for w in guess)
+            if name == "xy":   # the rotated rows of the second axis follow the first C
+                lo, hi = (np.concatenate([w[:zmp_rows], w[zmp_rows + 1:2 * zmp_rows], w[2 * zmp_rows - 1:]])
+                          for w in (lo, hi))
+            guess_lo, guess_hi = lo & finite_lo, hi & finite_hi
+        else:
+            guess_lo = guess_hi = None
+        sol, at_lo, at_hi = solve_active_set(prob, factor, guess_lo, guess_hi)
+        if sol.found:
+            self.state.xy_working[name] = (at_lo, at_hi)
+        return sol
+
     def _solve_xy(self, hp) -> tuple[np.ndarray, str, float, str]:
         """Solve QP-xy (QP-x and QP-y when uncoupled). An infeasible or failed problem falls back
         to a relaxed stability constraint (a heavily weighted cost term instead of an
@@ -175,9 +196,19 @@ class IsMpc:
         problems = [hp.problem] if hp.coupled else list(hp.axes)
         names = ["xy"] if hp.coupled else ["x", "y"]
         parts, statuses, total_ms, used = [], [], 0.0, []
+        exact = self.params.solver == "proxqp"
+        if exact:   # QP-x and QP-y share their Hessian: one factor for both
+            t0 = time.perf_counter()
+            factor = factor_hessian(problems[0].H)
+            total_ms += (time.perf_counter() - t0) * 1e3
         for name, prob in zip(names, problems):
-            sol = self._xy_backends[name].solve(prob)
-            total_ms += sol.solve_ms
+            sol = None
+            if exact and factor is not None:   # default path: exact active sets, ProxQP if needed
+                sol = self._solve_exact(name, prob, factor)
+                total_ms += sol.solve_ms
+            if sol is None or not sol.found:
+                sol = self._xy_backends[name].solve(prob)
+                total_ms += sol.solve_ms
             if not sol.found:
                 sol_r = self._xy_backends[name].solve(relax_stability(prob))
                 total_ms += sol_r.solve_ms
