@@ -15,7 +15,8 @@ from typing import Callable, Sequence
 
 from ismpc.fmus.common.errors import ConfigError
 
-from .bench_machine import machine_info, single_blas_thread
+from .bench_machine import machine_info
+from .blas_threads import single_blas_thread
 from .bench_mpc import bench_mpc, check_solvers
 
 ROBOTS = ("hrp4", "op3")

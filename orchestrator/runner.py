@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..fmus.common.errors import IsmpcError
+from .blas_threads import single_blas_thread
 from ..fmus.mpc import ComState
 from .chain import InProcessChain
 from .config import resolve
@@ -102,7 +103,14 @@ def make_chain(cfg, controllers: str, plant: str = "model"):
 
 def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str = "pybullet",
                  gui: bool | None = None, on_progress=None, controllers: str = "inprocess") -> RunResult:
-    """Run one scenario; always writes summary.json and log.mcap under runs_dir/<name>."""
+    """Run one scenario; always writes summary.json and log.mcap under runs_dir/<name>.
+    The controllers' matrices are small: the run uses one BLAS thread (see blas_threads)."""
+    with single_blas_thread():
+        return _run_scenario(scenario, runs_dir, plant, gui, on_progress, controllers)
+
+
+def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: bool | None,
+                  on_progress, controllers: str) -> RunResult:
     run_dir = Path(runs_dir) / scenario.name
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "log.mcap"

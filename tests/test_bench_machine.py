@@ -8,7 +8,8 @@ import pytest
 
 from ismpc.orchestrator.bench import format_table
 from ismpc.orchestrator.bench_case import delta_ratios, time_stats
-from ismpc.orchestrator.bench_machine import blas_thread_counts, cpu_model, single_blas_thread
+from ismpc.orchestrator.bench_machine import cpu_model
+from ismpc.orchestrator.blas_threads import blas_thread_counts, single_blas_thread
 
 
 def test_single_blas_thread_limits_and_restores_without_touching_the_environment():
