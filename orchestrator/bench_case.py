@@ -10,6 +10,7 @@ every solver gets the same QPs: a stance, one walking step, then running steps.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +52,13 @@ class RunningCase:
         f = self.plan.footsteps[0]
         return VhipPlant(np.array([f.x_m, f.y_m, f.z_m + f.com_height_m]), np.zeros(3),
                          self.params.mass_kg)
+
+
+def timed_step(mpc, t_s: float, state, plan):
+    """One IsMpc.step with its wall time (perf_counter) and process CPU time, both in ms."""
+    c0, t0 = time.process_time(), time.perf_counter()
+    out = mpc.step(t_s, state, plan)
+    return out, (time.perf_counter() - t0) * 1e3, (time.process_time() - c0) * 1e3
 
 
 def _plan(robot: str, speed_mps: float, cover_s: float) -> tuple[Plan, float]:

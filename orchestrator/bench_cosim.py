@@ -24,7 +24,7 @@ from ismpc.fmus.fmi_plan_codec import encode_plan, plan_variables
 from ismpc.fmus.mpc import ComState, IsMpc
 from ismpc.fmus.planner import window
 
-from .bench_case import RunningCase, delta_ratios, running_case, time_stats
+from .bench_case import RunningCase, delta_ratios, running_case, time_stats, timed_step
 
 _COM_OUT = ("com_ref_x_m", "com_ref_y_m", "com_ref_z_m",
             "com_ref_vx_mps", "com_ref_vy_mps", "com_ref_vz_mps")
@@ -118,11 +118,7 @@ def run_in_process(case: RunningCase, solver: str = "proxqp"):
     wall, cpu = np.empty(case.total_ticks), np.empty(case.total_ticks)
     com = np.empty((case.total_ticks, 3))
     for k, plan in enumerate(_windows(case)):
-        state = plant.state()
-        c0, t0 = time.process_time(), time.perf_counter()
-        out = mpc.step(k * delta_s, state, plan)
-        wall[k] = (time.perf_counter() - t0) * 1e3
-        cpu[k] = (time.process_time() - c0) * 1e3
+        out, wall[k], cpu[k] = timed_step(mpc, k * delta_s, plant.state(), plan)
         plant.apply(out)
         com[k] = out.com_position_m
     return wall, cpu, com

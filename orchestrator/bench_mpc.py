@@ -11,7 +11,6 @@ its CoM trajectory is compared with the default solver's (proxqp): the
 from __future__ import annotations
 
 import gc
-import time
 import warnings
 from dataclasses import dataclass
 from typing import Callable, Sequence
@@ -22,7 +21,7 @@ from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.mpc import IsMpc
 from ismpc.fmus.mpc.timeline import PHASE_NAMES
 
-from .bench_case import RunningCase, delta_ratios, running_case, time_stats
+from .bench_case import RunningCase, delta_ratios, running_case, time_stats, timed_step
 
 DEFAULT_SOLVER = "proxqp"
 REFERENCE_SOLVER = "proxqp"
@@ -68,11 +67,7 @@ def _run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:
     phase: list[str] = []
     gc.collect()
     for k in range(n):
-        state = plant.state()
-        c0, t0 = time.process_time(), time.perf_counter()
-        out = mpc.step(k * delta_s, state, plan)
-        wall[k] = (time.perf_counter() - t0) * 1e3
-        cpu[k] = (time.process_time() - c0) * 1e3
+        out, wall[k], cpu[k] = timed_step(mpc, k * delta_s, plant.state(), plan)
         plant.apply(out)
         qz[k], qxy[k], core[k] = out.qp_z_ms, out.qp_xy_ms, out.tick_ms
         com[k] = out.com_position_m

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..fmus.kinematics.controller import KinematicController, PhaseInfo
 from ..fmus.mpc import MpcOutput, VhipPlant
+from ..fmus.mpc.model_plant import FALL_DISTANCE_M
 from .config import RunConfig
 
 
@@ -54,9 +55,9 @@ class ModelPlant:
     def step(self, out: MpcOutput, chain) -> None:
         self.vhip.apply(out)
         self.t_s = round(self.t_s + self.cfg.mpc.delta_s, 9)
-        support = out.footsteps_m[0, :2]
-        if not self._fall and np.linalg.norm(self.vhip.position_m[:2] - support) > 1.0:
-            self._fall = f"CoM more than 1 m from the support footstep at t = {self.t_s:.3f} s"
+        if not self._fall and self.vhip.fell(out):
+            self._fall = (f"CoM more than {FALL_DISTANCE_M:g} m from the support footstep at "
+                          f"t = {self.t_s:.3f} s")
 
     def close(self) -> None:
         pass

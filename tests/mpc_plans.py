@@ -103,12 +103,12 @@ def turning_walk(yaw_rate_radps=0.3, n_steps=20):
     return build_plan(steps, foot_y_m=0.09, h0_m=0.70, yaw_rate_radps=yaw_rate_radps)
 
 
-def closed_loop(plan, params, duration_s, pushes=(), noise=None, seed=0, diverged_m=1.0):
+def closed_loop(plan, params, duration_s, pushes=(), noise=None, seed=0):
     """The paper's loop: the MPC drives the VH-IP plant; returns per-tick outputs and plant states.
 
     pushes: (t_s, force_N (3,), duration_s) applied as velocity impulses; noise: (pos_std_m,
-    vel_std_mps) added to the plant state before each tick. The loop stops early when the CoM
-    is more than diverged_m from the footstep under it (a fall of the point mass).
+    vel_std_mps) added to the plant state before each tick. The loop stops early when the point
+    mass falls (VhipPlant.fell, the rule of the model plant of `ismpc run --plant model`).
     """
     import numpy as np
 
@@ -131,8 +131,7 @@ def closed_loop(plan, params, duration_s, pushes=(), noise=None, seed=0, diverge
         out = mpc.step(t, states[-1], plan)
         outs.append(out)
         plant.apply(out)
-        support = out.footsteps_m[0, :2]
-        if np.linalg.norm(plant.position_m[:2] - support) > diverged_m:
+        if plant.fell(out):
             break
     return outs, states, mpc
 

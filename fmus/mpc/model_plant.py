@@ -13,6 +13,8 @@ import numpy as np
 
 from .controller import ComState, MpcOutput
 
+FALL_DISTANCE_M = 1.0   # CoM this far (horizontally) from its support footstep: the point mass fell
+
 
 @dataclass
 class VhipPlant:
@@ -33,6 +35,10 @@ class VhipPlant:
     def push(self, force_N: np.ndarray, duration_s: float) -> None:
         """A force on the CoM for a short time, as the equivalent velocity impulse."""
         self.velocity_mps = self.velocity_mps + np.asarray(force_N, dtype=float) * duration_s / self.mass_kg
+
+    def fell(self, out: MpcOutput, distance_m: float = FALL_DISTANCE_M) -> bool:
+        """True when the CoM is more than distance_m from the tick's support footstep."""
+        return bool(np.linalg.norm(self.position_m[:2] - out.footsteps_m[0, :2]) > distance_m)
 
     def perturb(self, rng: np.random.Generator, position_std_m: float, velocity_std_mps: float) -> None:
         self.position_m = self.position_m + rng.normal(0.0, position_std_m, 3)
