@@ -116,6 +116,7 @@ COLUMNS: dict[str, list[tuple[str, str, str]]] = {
             ("cpu_med", "cpu_median_ms", ".3f"), ("cpu_p95", "cpu_p95_ms", ".3f"),
             ("qp_z_med", "qp_z_median_ms", ".3f"), ("qp_xy_med", "qp_xy_median_ms", ".3f"),
             ("build_med", "build_median_ms", ".3f"), ("fallbacks", "fallbacks", "d"),
+            ("xy_by_proxqp", "xy_proxqp_ticks", "d"),
             ("over_delta", "over_delta_ticks", "d"), ("med/delta", "median_over_delta", ".3f"),
             ("x_under", "times_under_delta", ".1f"),
             ("max_com_diff_m vs proxqp", "max_com_diff_m", ".1e")],

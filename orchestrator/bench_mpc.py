@@ -47,6 +47,7 @@ class MpcLoop:
     com_m: np.ndarray         # (N, 3) CoM after each tick
     phase: list[str]
     fallbacks: int            # QP-xy fallbacks over every tick of the run
+    xy_status: list[str]      # MpcOutput.qp_xy_status per tick
 
 
 def run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:
@@ -65,6 +66,7 @@ def _run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:
     wall, cpu, qz, qxy, core = (np.empty(n) for _ in range(5))
     com = np.empty((n, 3))
     phase: list[str] = []
+    xy_status: list[str] = []
     gc.collect()
     for k in range(n):
         out, wall[k], cpu[k] = timed_step(mpc, k * delta_s, plant.state(), plan)
@@ -72,7 +74,8 @@ def _run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:
         qz[k], qxy[k], core[k] = out.qp_z_ms, out.qp_xy_ms, out.tick_ms
         com[k] = out.com_position_m
         phase.append(out.phase)
-    return MpcLoop(wall, cpu, qz, qxy, core, com, phase, mpc.state.fallbacks)
+        xy_status.append(out.qp_xy_status)
+    return MpcLoop(wall, cpu, qz, qxy, core, com, phase, mpc.state.fallbacks, xy_status)
 
 
 def mpc_row(case: RunningCase, solver: str, loop: MpcLoop, reference: MpcLoop | None) -> dict:
@@ -89,6 +92,8 @@ def mpc_row(case: RunningCase, solver: str, loop: MpcLoop, reference: MpcLoop | 
         "build_median_ms": round(float(np.median(loop.core_tick_ms[m] - loop.qp_z_ms[m]
                                                  - loop.qp_xy_ms[m])), 6),
         "fallbacks": int(loop.fallbacks),
+        # default path: ticks whose QP-xy the active-set solver left to ProxQP
+        "xy_proxqp_ticks": sum("PROXQP" in st for st in loop.xy_status[m]) if solver == "proxqp" else None,
         "delta_ms": case.delta_ms,
     })
     row.update(delta_ratios(row, case.delta_ms))
