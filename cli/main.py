@@ -13,6 +13,7 @@ COMMANDS = {
     "bench": "bench",
     "build-fmus": "build_fmus",
     "plot": "plot",
+    "sweep-speed": "sweep_speed",
 }
 
 
