@@ -25,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robots", nargs="+", action="extend", metavar="ROBOT",
                         help="robots to benchmark: hrp4, op3 (default: both)")
     parser.add_argument("--solvers", nargs="+", action="extend", metavar="SOLVER",
-                        help="QP solvers: proxqp (default, warm-started workspace) and any "
+                        help="QP solvers: proxqp (default: exact active sets, ProxQP workspaces "
+                             "when they do not settle) and any "
                              "installed qpsolvers name (default: every installed one)")
     parser.add_argument("--ticks", type=int, default=500,
                         help="measured MPC ticks per row (default 500)")

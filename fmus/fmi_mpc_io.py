@@ -55,8 +55,8 @@ SETTINGS = (
     ("swing_speed_max_mps", "Real", "m/s", "largest swing foot speed v_sw^max, eq. (16)"),
     ("friction_coefficient", "Real", "1", "friction coefficient mu (f_min on tilted patches)"),
     ("max_footsteps", "Integer", "", "adaptable footsteps F in the control horizon"),
-    ("solver", "String", "", "QP solver: proxqp (warm-started workspace) or any installed "
-     "qpsolvers name"),
+    ("solver", "String", "", "QP solver: proxqp (exact active sets, warm-started ProxQP when "
+     "they do not settle) or any installed qpsolvers name"),
     ("gravity_mps2", "Real", "m/s2", "gravity acceleration"),
 )
 _UNSET = {"Real": -1.0, "Integer": 0, "String": ""}
