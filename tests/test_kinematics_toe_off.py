@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from ismpc.fmus.kinematics.swing import FootPose, sole_rotation
-from ismpc.fmus.kinematics.toe_off import (heel_lift_motion, heel_lift_rad, heel_lift_start_s, pivot_on_toe,
-                                             steps_down)
+from ismpc.fmus.kinematics.toe_off import (crouched, heel_lift_motion, heel_lift_rad, heel_lift_start_s,
+                                             pivot_on_toe, steps_down)
 
 FOOT_M = 0.22
 
@@ -49,6 +49,15 @@ def test_only_a_step_down_lifts_the_heel():
     assert steps_down(0.16, 0.08)
     assert not steps_down(0.08, 0.16)
     assert not steps_down(0.0, 0.005)
+
+
+def test_a_deep_crouch_lifts_the_heel_on_level_ground():
+    # CoM ending the double support 0.58 m over the rear tread (a crouch): lift; 0.70 m: flat
+    assert crouched(0.0, 0.58)
+    assert not crouched(0.0, 0.70)
+    # the same CoM over a rear foot one 0.1 m tread higher is a crouch of that leg
+    assert crouched(0.1, 0.72)
+    assert not crouched(0.1, 0.80)
 
 
 @pytest.mark.parametrize("yaw_rad", [0.0, 0.4])

@@ -3,10 +3,12 @@
 Feet on the ground stay at their landed poses; a foot in the air follows a swing
 trajectory (``swing``) from its lift-off pose to its landing footstep, re-planned
 C2 whenever the MPC adapts that footstep. Which foot swings and when follows the
-plan's timing (``schedule``). The torso (and the waist, when given a waist frame)
-is kept upright with the mean yaw of the feet, the joints are pulled toward the
-initial posture in the null space of the tasks, and a few IK iterations (``ik``)
-per tick give the joint targets.
+plan's timing (``schedule``). The waist (when given a waist frame) is kept upright
+with the mean yaw of the feet, the torso too except in a crouch, where the chest leans
+forward with the depth of the plan's reference CoM height (``crouch``); the joints are
+pulled toward the initial posture in the null space of the tasks, and a few IK
+iterations (``ik``) per tick give the joint targets. The rear foot lifts its heel
+before a step down or in a deep crouch (``toe_off``).
 """
 from __future__ import annotations
 
@@ -21,10 +23,11 @@ from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.kinematics.clearance import SoleClearance
+from ismpc.fmus.kinematics.crouch import chest_lean_rad, plan_height_m
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
-from ismpc.fmus.kinematics.toe_off import heel_lift_motion, heel_lift_start_s, steps_down
+from ismpc.fmus.kinematics.toe_off import crouched, heel_lift_motion, heel_lift_start_s, steps_down
 
 
 @dataclass(frozen=True)
@@ -52,6 +55,7 @@ class ControllerState:
     t_s: float
     q: np.ndarray
     feet: dict[str, FootState] = field(default_factory=dict)
+    lean_rad: float = 0.0               # forward lean of the chest (crouch) given to the IK last tick
 
 
 @dataclass(frozen=True)
@@ -92,6 +96,8 @@ SWING_WEIGHT_MIN = 0.05
 SWING_YIELD_UNTIL = 0.4
 SWING_FIRM_FROM = 0.8
 SWING_LEVEL_M = 0.01
+# Fastest change of the chest lean (rad/s): a crouch's lean, 25 deg, builds up over about a step.
+LEAN_RATE_RADPS = 0.5
 
 
 def swing_weight(t_s: float, swing: SwingTrajectory) -> float:
@@ -248,8 +254,14 @@ class KinematicController:
                 if foot.lifted is not None:
                     poses[side], twists[side] = foot.lifted
                     foot.lifted = poses[side]
+        # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset)
+        lean_target_rad = chest_lean_rad(plan_height_m(plan, schedule.step_index, t_s))
+        max_change_rad = LEAN_RATE_RADPS * max(t_s - self.state.t_s, 0.0)
+        lean_rad = self.state.lean_rad + min(max(lean_target_rad - self.state.lean_rad, -max_change_rad),
+                                             max_change_rad)
+        self.state.lean_rad = lean_rad
         targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
-                                weights["left"], weights["right"])
+                                weights["left"], weights["right"], lean_rad)
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
                                tolerance_m=self.tolerance_m, tolerance_rad=self.tolerance_m)
         self.state.q, self.state.t_s = result.q, t_s
@@ -263,11 +275,13 @@ class KinematicController:
 
     def _heel_lift(self, t_s: float, plan: Plan, schedule, side: str, pose: FootPose):
         """(pose, twist) of a rear foot lifting its heel in the double support before the CoM
-        steps down onto the front foot, once the ZMP has passed its toe edge; None when the foot
-        stays flat."""
+        steps down onto the front foot or ends it crouched low over the rear tread, once the ZMP
+        has passed its toe edge; None when the foot stays flat."""
         j, steps = schedule.step_index, plan.footsteps
         if (self.toe_off_foot_length_m is None or schedule.phase != "double" or j + 1 >= len(steps)
-                or steps[j].side != side or not steps_down(pose.z_m, steps[j + 1].z_m)):
+                or steps[j].side != side
+                or not (steps_down(pose.z_m, steps[j + 1].z_m)
+                        or crouched(pose.z_m, steps[j + 1].z_m + steps[j + 1].com_height_m))):
             return None
         front = self.state.feet["right" if side == "left" else "left"].pose   # landed: the ZMP slides there
         start_s = heel_lift_start_s(pose, front.x_m, front.y_m, steps[j].start_s + steps[j].single_support_s,
@@ -287,10 +301,11 @@ class KinematicController:
         return FootPose(step.x_m, step.y_m, step.z_m, step.yaw_rad, step.slope_rad)
 
     def _targets(self, com_m: np.ndarray, left: FootPose, right: FootPose, left_weight: float = 1.0,
-                 right_weight: float = 1.0) -> IkTargets:
-        torso = sole_rotation(_mean_angle(left.yaw_rad, right.yaw_rad), 0.0)
+                 right_weight: float = 1.0, lean_rad: float = 0.0) -> IkTargets:
+        waist = sole_rotation(_mean_angle(left.yaw_rad, right.yaw_rad), 0.0)
+        torso = waist if lean_rad == 0.0 else waist @ _pitch(lean_rad)
         return IkTargets(com_m, foot_se3(left), foot_se3(right), torso, left_weight=left_weight,
-                         right_weight=right_weight)
+                         right_weight=right_weight, waist_rotation_in_world=waist)
 
     def _output(self, result, v: np.ndarray, left: FootPose, right: FootPose, agrees: bool) -> ControllerOutput:
         feet = self.state.feet
@@ -307,6 +322,12 @@ def _flat_pose(sole: pin.SE3) -> FootPose:
     yaw = math.atan2(sole.rotation[1, 0], sole.rotation[0, 0])
     x, y, z = (float(v) for v in sole.translation)
     return FootPose(x, y, z, yaw, 0.0)
+
+
+def _pitch(angle_rad: float) -> np.ndarray:
+    """Rotation about the y axis by angle_rad (positive: leaning forward, +x toward -z)."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def _mean_angle(a_rad: float, b_rad: float) -> float:

@@ -1,4 +1,4 @@
-"""Heel lift of the rear foot in late double support before a step down (toe-off).
+"""Heel lift of the rear foot in late double support before a step down or in a crouch (toe-off).
 
 Walking down a stair, the rear foot stays on the upper tread while the CoM moves forward and
 down over the front foot on the lower tread; with the sole flat this asks the rear ankle for
@@ -12,6 +12,10 @@ from the start of the double support rocked the robot by up to 10 deg and it fel
 second step down). The pitch rises smoothly from 0 when the ZMP passes the toe edge to its
 maximum at the end of the double support, where the foot lifts off from the tilted pose and
 its swing brings the sole back flat for the landing.
+
+The same holds on level ground in a deep crouch (``crouched``): with the CoM low and half a
+stride ahead of the rear foot at the end of the double support, a flat rear sole again asks for
+more dorsiflexion than the ankle has (HRP-4 crouching to 0.58 m at a 0.28 m stride).
 
 The pitch is about the world y axis, represented as a (negative) ``slope_rad`` of the foot pose
 (``swing.sole_rotation``): exact for feet heading along x, as on a staircase along x, and
@@ -79,3 +83,15 @@ def steps_down(from_z_m: float, to_z_m: float) -> bool:
     (stepping up, the rear leg is stretched, not bent: lifting its heel there made the
     climb worse in PyBullet)."""
     return from_z_m - to_z_m > STEP_DOWN_MIN_M and math.isfinite(to_z_m)
+
+
+# CoM height (m) over the rear tread at the end of the double support below which the rear leg is
+# folded so far that its flat sole needs more ankle dorsiflexion than the joint allows (HRP-4 at a
+# 0.28 m stride: the IK meets the ankle limit from about 0.64 m on, see tests/test_kinematics_crouch).
+CROUCH_HEIGHT_M = 0.65
+
+
+def crouched(rear_z_m: float, com_z_m: float, below_m: float = CROUCH_HEIGHT_M) -> bool:
+    """Whether the CoM at com_z_m (m) ends the double support less than below_m over the rear
+    tread at rear_z_m (m)."""
+    return com_z_m - rear_z_m < below_m

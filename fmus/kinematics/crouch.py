@@ -1,0 +1,43 @@
+"""Forward lean of the chest in a crouch: the upper body's weight moves forward so the hips can go back.
+
+In a deep crouch at a walking stride the CoM runs ahead of the stance ankle by half a stride;
+with an upright trunk the hips stay over the CoM and the stance shank must lean forward more
+than the ankle's dorsiflexion limit allows (HRP-4: -56.7 deg), so the IK misses the CoM. Leaning
+the chest forward (CHEST_P, up to +30 deg on HRP-4) carries the upper body's mass ahead of the
+hips, which then move back over the ankle. The lean grows linearly with the depth of the
+crouch below start_m, from 0 to max_rad at full_m, and follows the plan's reference CoM height
+h(t), blended over each double support as the MPC's (paper eq. (11)), so that it changes
+slowly and continuously. The waist stays upright: only the chest joint leans.
+"""
+from __future__ import annotations
+
+import math
+
+from ismpc.fmus.common.plan import Plan
+
+LEAN_START_M = 0.72                 # no lean at or above this h (m)
+LEAN_FULL_M = 0.58                  # full lean at or below this h (m)
+LEAN_MAX_RAD = math.radians(25.0)   # within CHEST_P's +30 deg
+
+
+def plan_height_m(plan: Plan, step_index: int, t_s: float) -> float:
+    """Reference CoM height over the ZMP (m) at t_s in step step_index: h^j in the single
+    support, linear from h^j to h^{j+1} over the transition (the MPC's timeline)."""
+    steps = plan.footsteps
+    j = min(max(step_index, 0), len(steps) - 1)
+    step = steps[j]
+    if j + 1 >= len(steps) or step.transition_s <= 0.0:
+        return step.com_height_m
+    slide = (t_s - step.start_s - step.single_support_s) / step.transition_s
+    slide = min(max(slide, 0.0), 1.0)
+    return step.com_height_m + slide * (steps[j + 1].com_height_m - step.com_height_m)
+
+
+def chest_lean_rad(h_m: float, start_m: float = LEAN_START_M, full_m: float = LEAN_FULL_M,
+                   max_rad: float = LEAN_MAX_RAD) -> float:
+    """Forward chest lean (rad) for a reference CoM height h_m (m)."""
+    if h_m >= start_m or max_rad <= 0.0:
+        return 0.0
+    if h_m <= full_m or start_m <= full_m:
+        return max_rad
+    return max_rad * (start_m - h_m) / (start_m - full_m)

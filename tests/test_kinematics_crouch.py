@@ -1,0 +1,50 @@
+"""Chest lean in a crouch: from the plan's reference CoM height, and what it buys the IK."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ismpc.fmus.common.plan import Footstep, Plan
+from ismpc.fmus.kinematics.controller import KinematicController
+from ismpc.fmus.kinematics.crouch import LEAN_MAX_RAD, chest_lean_rad, plan_height_m
+from ismpc.fmus.kinematics.swing import FootPose
+from ismpc.robots import load_robot
+
+
+def test_the_lean_grows_with_the_depth_of_the_crouch():
+    assert chest_lean_rad(0.76) == 0.0
+    assert chest_lean_rad(0.72) == 0.0
+    assert chest_lean_rad(0.65) == pytest.approx(0.5 * LEAN_MAX_RAD)
+    assert chest_lean_rad(0.58) == pytest.approx(LEAN_MAX_RAD)
+    assert chest_lean_rad(0.50) == pytest.approx(LEAN_MAX_RAD)
+    assert LEAN_MAX_RAD < math.radians(30.0)       # within the chest pitch range of HRP-4
+
+
+def test_the_height_follows_the_plan_and_slides_over_the_double_support():
+    plan = Plan((Footstep(0.0, 0.1, 0.0, 0.0, 0.0, 0.7, 0.2, "walk", 0.70, "left"),
+                 Footstep(0.3, -0.1, 0.0, 0.0, 0.9, 0.7, 0.2, "walk", 0.60, "right")))
+    assert plan_height_m(plan, 0, 0.3) == pytest.approx(0.70)
+    assert plan_height_m(plan, 0, 0.8) == pytest.approx(0.65)     # half-way through the double support
+    assert plan_height_m(plan, 1, 1.2) == pytest.approx(0.60)
+
+
+def _com_error_m(controller: KinematicController, com_m, left: FootPose, right: FootPose, lean_rad: float) -> float:
+    start = controller.reset()
+    targets = controller._targets(np.asarray(com_m), left, right, lean_rad=lean_rad)
+    return controller.ik.solve(start.q, targets, max_iterations=300, tolerance_m=1e-7,
+                               tolerance_rad=1e-7).errors.com_m
+
+
+def test_leaning_the_chest_lets_a_deep_crouch_reach_its_com():
+    # end of a single support at h = 0.58 m: the CoM 0.11 m ahead of the stance sole, the swing
+    # foot passing low; upright, the stance ankle meets its dorsiflexion limit and the IK misses
+    # the CoM by centimetres; with the chest leaned forward it reaches it within a few mm
+    controller = KinematicController.from_robot(load_robot("hrp4"), swing_height_m=0.04)
+    stance, swing = FootPose(0.0, 0.125, 0.0), FootPose(0.0, -0.125, 0.04)
+    com_m = [0.11, 0.06, 0.58]
+    upright = _com_error_m(controller, com_m, stance, swing, 0.0)
+    leaned = _com_error_m(controller, com_m, stance, swing, LEAN_MAX_RAD)
+    assert upright > 0.03
+    assert leaned < 0.01
