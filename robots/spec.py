@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -14,6 +14,7 @@ from ..fmus.common.errors import ConfigError
 ROBOTS_DIR = Path(__file__).resolve().parent
 ROBOT_NAMES = ("hrp4", "op3")
 PLANNER_KEYS = ("alpha", "T_bar_s", "L_bar_m", "L_max_m", "double_support_fraction", "foot_distance_m")
+CROUCH_KEYS = ("lean_start_m", "lean_full_m", "lean_max_deg", "heel_lift_below_m")
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,7 @@ class RobotSpec:
     planner: dict[str, float]             # alpha, T_bar_s, L_bar_m, L_max_m, double_support_fraction,
                                           # foot_distance_m
     joint_names: tuple[str, ...]          # actuated joints in URDF order
+    crouch: dict[str, float] = field(default_factory=dict)   # CROUCH_KEYS (kinematics in a crouch); {}: none
 
     def mpc_params(self):
         """The MPC parameters as an MpcParams (ConfigError if a field is unknown)."""
@@ -100,6 +102,9 @@ def load_robot(name: str) -> RobotSpec:
         raise ConfigError(f"{where}: planner lacks {missing}")
     mpc = dict(_require(data, "mpc", where))
     mpc["mass_kg"] = mass_kg
+    crouch = {k: float(v) for k, v in (data.get("crouch") or {}).items()}
+    if crouch and sorted(crouch) != sorted(CROUCH_KEYS):
+        raise ConfigError(f"{where}: crouch needs exactly {list(CROUCH_KEYS)}, got {sorted(crouch)}")
     return RobotSpec(
         name=name, urdf_path=urdf_path, mass_kg=mass_kg,
         base_link=_require(data, "base_link", where), torso_link=_require(data, "torso_link", where),
@@ -111,5 +116,5 @@ def load_robot(name: str) -> RobotSpec:
         com_height_m=float(_require(data, "com_height_m", where)),
         fall_base_height_m=float(_require(data, "fall_base_height_m", where)),
         head_height_m=float(_require(data, "head_height_m", where)),
-        mpc=mpc, planner=planner, joint_names=joint_names,
+        mpc=mpc, planner=planner, joint_names=joint_names, crouch=crouch,
     )

@@ -6,8 +6,11 @@
 # 1.40 m: the head top (0.685 m above the CoM) at 0.76 m would reach 1.445 m, 4.5 cm into
 # it. The planner caps h at 1.40 - 0.75 (head clearance with a 0.065 m margin) = 0.65 m for
 # the steps under it and blends from and back to 0.76 m over two steps before and after.
-# 0.65 m is a crouch the legs reach with flat feet at this stride (the ankle pitch limit of
-# -56.7 deg bounds it near 0.64 m); a lower overhang asks for a crouch the robot cannot walk.
+# 0.65 m is a crouch the legs reach with flat feet at this stride (with the trunk upright the
+# ankle pitch limit of -56.7 deg bounds it near 0.64 m); the chest leans forward 12.5 deg at it
+# (robots/hrp4/robot.yaml `crouch`: 0 at h = 0.72 m to 25 deg at 0.58 m); a deeper crouch also
+# lifts the rear heel in the double support (paper/stairs_walk_run crouches to 0.58 m).
+# In PyBullet: 3.78 m, CoM height error 0.007 m, no overhang contact.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: the head passes below the overhang (a robot that does not

@@ -1,25 +1,34 @@
 """Chest lean in a crouch: from the plan's reference CoM height, and what it buys the IK."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
+from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.common.plan import Footstep, Plan
 from ismpc.fmus.kinematics.controller import KinematicController
-from ismpc.fmus.kinematics.crouch import LEAN_MAX_RAD, chest_lean_rad, plan_height_m
+from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import load_robot
 
 
 def test_the_lean_grows_with_the_depth_of_the_crouch():
-    assert chest_lean_rad(0.76) == 0.0
-    assert chest_lean_rad(0.72) == 0.0
-    assert chest_lean_rad(0.65) == pytest.approx(0.5 * LEAN_MAX_RAD)
-    assert chest_lean_rad(0.58) == pytest.approx(LEAN_MAX_RAD)
-    assert chest_lean_rad(0.50) == pytest.approx(LEAN_MAX_RAD)
-    assert LEAN_MAX_RAD < math.radians(30.0)       # within the chest pitch range of HRP-4
+    lean = CrouchLean(0.72, 0.58, 0.4)
+    assert lean.lean_rad(0.76) == 0.0
+    assert lean.lean_rad(0.72) == 0.0
+    assert lean.lean_rad(0.65) == pytest.approx(0.2)
+    assert lean.lean_rad(0.58) == pytest.approx(0.4)
+    assert lean.lean_rad(0.50) == pytest.approx(0.4)
+    with pytest.raises(ConfigError):
+        CrouchLean(0.58, 0.72, 0.4)
+
+
+def test_hrp4_leans_within_its_chest_pitch_range_and_op3_stays_upright():
+    hrp4 = KinematicController.from_robot(load_robot("hrp4"), swing_height_m=0.05)
+    chest_p = hrp4.ik.joint_names.index("CHEST_P")
+    assert 0.0 < hrp4.crouch_lean.max_rad < hrp4.ik.upper_rad[chest_p]
+    op3 = KinematicController.from_robot(load_robot("op3"), swing_height_m=0.03)
+    assert op3.crouch_lean is None and op3.crouch_heel_lift_below_m is None
 
 
 def test_the_height_follows_the_plan_and_slides_over_the_double_support():
@@ -45,6 +54,6 @@ def test_leaning_the_chest_lets_a_deep_crouch_reach_its_com():
     stance, swing = FootPose(0.0, 0.125, 0.0), FootPose(0.0, -0.125, 0.04)
     com_m = [0.11, 0.06, 0.58]
     upright = _com_error_m(controller, com_m, stance, swing, 0.0)
-    leaned = _com_error_m(controller, com_m, stance, swing, LEAN_MAX_RAD)
+    leaned = _com_error_m(controller, com_m, stance, swing, controller.crouch_lean.lean_rad(0.58))
     assert upright > 0.03
     assert leaned < 0.01

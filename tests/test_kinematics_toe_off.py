@@ -53,11 +53,11 @@ def test_only_a_step_down_lifts_the_heel():
 
 def test_a_deep_crouch_lifts_the_heel_on_level_ground():
     # CoM ending the double support 0.58 m over the rear tread (a crouch): lift; 0.70 m: flat
-    assert crouched(0.0, 0.58)
-    assert not crouched(0.0, 0.70)
+    assert crouched(0.0, 0.58, 0.65)
+    assert not crouched(0.0, 0.70, 0.65)
     # the same CoM over a rear foot one 0.1 m tread higher is a crouch of that leg
-    assert crouched(0.1, 0.72)
-    assert not crouched(0.1, 0.80)
+    assert crouched(0.1, 0.72, 0.65)
+    assert not crouched(0.1, 0.80, 0.65)
 
 
 @pytest.mark.parametrize("yaw_rad", [0.0, 0.4])

@@ -95,3 +95,48 @@ def test_hrp4_crouches_under_the_overhang_and_stands_up_past_it(tmp_path, monkey
     assert com[under, 2].min() == pytest.approx(0.65, abs=0.02)
     assert com[-1, 0] > overhang.x_m[1] + 0.5                   # past it, standing up again
     assert com[-1, 2] == pytest.approx(0.76, abs=0.02)
+
+
+WALK_RUN = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "stairs_walk_run.yaml"
+
+
+def test_hrp4_walks_the_paper_stairs_and_crouches_under_the_overhang_to_the_run_command(tmp_path, monkeypatch):
+    """The walking part of scenarios/paper/stairs_walk_run.yaml (paper section 7.3) in PyBullet: two
+    0.1 m risers up, two down, and the crouch to h = 0.58 m under the 1.33 m overhang that begins on
+    the last tread, to the switch of the command to running at 16 s, without a fall."""
+    com, tilts_rad = [], []
+
+    class RecordingPlant(PybulletPhysicsPlant):
+        def step(self, out, chain):
+            super().step(out, chain)
+            com.append(np.array(self._last.com_position_m))
+            for i, frame in enumerate((self.sim.spec.left_sole_frame, self.sim.spec.right_sole_frame)):
+                if (self.kin_out.left_on_ground, self.kin_out.right_on_ground)[i]:
+                    target = self.kin_out.left_sole if i == 0 else self.kin_out.right_sole
+                    state = self.sim.client.getLinkState(self.sim.body.body_id, self.sim.body.link_index[frame])
+                    measured = np.array(self.sim.client.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+                    tilts_rad.append(float(np.arccos(min(1.0, measured[:, 2] @ target.rotation()[:, 2]))))
+
+    monkeypatch.setattr(runner, "make_plant", lambda kind, cfg, plan: RecordingPlant(cfg, plan)
+                        if kind == "pybullet" else make_plant(kind, cfg, plan))
+    text = WALK_RUN.read_text()
+    assert "com_height_m: 0.70" in text and "{t_s: 16.0, vx_mps: 1.15}" in text
+    head, _, _ = text.partition("criteria:")
+    scenario = parse_scenario(head + "criteria:\n  no_fall: true\n  no_overhang_contact: true\n"
+                              "  max_com_height_error_m: 0.05\n", overrides=["duration_s=16.0"])
+    (overhang,) = scenario.terrain.overhangs
+    summary = runner.run_scenario(scenario, tmp_path, plant="pybullet").summary
+    assert summary["passed"], summary
+    com = np.array(com)
+    assert com[:, 2].max() == pytest.approx(0.2 + 0.70, abs=0.02)       # over the top tread
+    head_above_com_m = 1.445 - 0.760        # robots/hrp4/robot.yaml: head top and CoM in the stance
+    bottom_m = overhang.z_m[0]
+    assert 0.70 + head_above_com_m > bottom_m + 0.05                   # upright, the head would hit it
+    under = (com[:, 0] > overhang.x_m[0]) & (com[:, 0] < overhang.x_m[1])
+    assert under.any()
+    assert com[under, 2].max() + head_above_com_m < bottom_m          # crouched, the head passes below
+    assert com[under, 2].min() == pytest.approx(0.58, abs=0.02)
+    assert com[-1, 0] > overhang.x_m[1] + 0.9                         # past it, on the floor
+    assert com[-1, 2] == pytest.approx(0.70, abs=0.02)                # standing up again
+    # the soles on the ground keep their planned tilt: no rocking about a sole edge
+    assert max(tilts_rad) < np.radians(2.0)

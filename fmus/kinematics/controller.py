@@ -23,7 +23,7 @@ from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.kinematics.clearance import SoleClearance
-from ismpc.fmus.kinematics.crouch import chest_lean_rad, plan_height_m
+from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
@@ -117,14 +117,18 @@ class KinematicController:
     iterations_per_tick: at most this many IK iterations per step(), fewer once every task
     error is within tolerance_m (m, and the same number in rad). toe_off_foot_length_m: sole
     length (m) about whose toe edge the rear foot lifts its heel before a step down (toe_off);
-    None: feet stay flat on the ground.
+    None: feet stay flat on the ground. crouch_lean: the chest's forward lean from the plan's
+    reference CoM height (None: upright); crouch_heel_lift_below_m: the rear heel also lifts when
+    the double support ends with the CoM less than this (m) above the rear tread (None: only before
+    a step down).
     """
 
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
                  initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
                  weights: IkWeights = IkWeights(), iterations_per_tick: int = 4,
                  tolerance_m: float = 1e-5, waist_frame: str | None = None,
-                 clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None) -> None:
+                 clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None,
+                 crouch_lean: CrouchLean | None = None, crouch_heel_lift_below_m: float | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -137,6 +141,8 @@ class KinematicController:
         self.swing_height_m = swing_height_m
         self.clearance = clearance
         self.toe_off_foot_length_m = toe_off_foot_length_m
+        self.crouch_lean = crouch_lean
+        self.crouch_heel_lift_below_m = crouch_heel_lift_below_m
         self.iterations_per_tick = iterations_per_tick
         self.tolerance_m = tolerance_m
         self.state: ControllerState | None = None
@@ -150,6 +156,10 @@ class KinematicController:
         foot lifts its heel before a step down."""
         delta_s = float(spec.mpc["delta_s"]) if delta_s is None else delta_s
         kwargs.setdefault("waist_frame", spec.base_link)
+        if spec.crouch:
+            kwargs.setdefault("crouch_lean", CrouchLean(spec.crouch["lean_start_m"], spec.crouch["lean_full_m"],
+                                                        math.radians(spec.crouch["lean_max_deg"])))
+            kwargs.setdefault("crouch_heel_lift_below_m", spec.crouch["heel_lift_below_m"])
         if terrain is not None:
             kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
             kwargs.setdefault("toe_off_foot_length_m", spec.foot_length_m)
@@ -255,7 +265,8 @@ class KinematicController:
                     poses[side], twists[side] = foot.lifted
                     foot.lifted = poses[side]
         # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset)
-        lean_target_rad = chest_lean_rad(plan_height_m(plan, schedule.step_index, t_s))
+        lean_target_rad = (0.0 if self.crouch_lean is None
+                           else self.crouch_lean.lean_rad(plan_height_m(plan, schedule.step_index, t_s)))
         max_change_rad = LEAN_RATE_RADPS * max(t_s - self.state.t_s, 0.0)
         lean_rad = self.state.lean_rad + min(max(lean_target_rad - self.state.lean_rad, -max_change_rad),
                                              max_change_rad)
@@ -281,7 +292,9 @@ class KinematicController:
         if (self.toe_off_foot_length_m is None or schedule.phase != "double" or j + 1 >= len(steps)
                 or steps[j].side != side
                 or not (steps_down(pose.z_m, steps[j + 1].z_m)
-                        or crouched(pose.z_m, steps[j + 1].z_m + steps[j + 1].com_height_m))):
+                        or (self.crouch_heel_lift_below_m is not None
+                            and crouched(pose.z_m, steps[j + 1].z_m + steps[j + 1].com_height_m,
+                                         self.crouch_heel_lift_below_m)))):
             return None
         front = self.state.feet["right" if side == "left" else "left"].pose   # landed: the ZMP slides there
         start_s = heel_lift_start_s(pose, front.x_m, front.y_m, steps[j].start_s + steps[j].single_support_s,

@@ -15,7 +15,8 @@ its swing brings the sole back flat for the landing.
 
 The same holds on level ground in a deep crouch (``crouched``): with the CoM low and half a
 stride ahead of the rear foot at the end of the double support, a flat rear sole again asks for
-more dorsiflexion than the ankle has (HRP-4 crouching to 0.58 m at a 0.28 m stride).
+more dorsiflexion than the ankle has (HRP-4 crouching to 0.58 m at a 0.28 m stride: the IK
+meets the ankle limit from about 0.64 m on).
 
 The pitch is about the world y axis, represented as a (negative) ``slope_rad`` of the foot pose
 (``swing.sole_rotation``): exact for feet heading along x, as on a staircase along x, and
@@ -85,13 +86,8 @@ def steps_down(from_z_m: float, to_z_m: float) -> bool:
     return from_z_m - to_z_m > STEP_DOWN_MIN_M and math.isfinite(to_z_m)
 
 
-# CoM height (m) over the rear tread at the end of the double support below which the rear leg is
-# folded so far that its flat sole needs more ankle dorsiflexion than the joint allows (HRP-4 at a
-# 0.28 m stride: the IK meets the ankle limit from about 0.64 m on, see tests/test_kinematics_crouch).
-CROUCH_HEIGHT_M = 0.65
-
-
-def crouched(rear_z_m: float, com_z_m: float, below_m: float = CROUCH_HEIGHT_M) -> bool:
-    """Whether the CoM at com_z_m (m) ends the double support less than below_m over the rear
-    tread at rear_z_m (m)."""
+def crouched(rear_z_m: float, com_z_m: float, below_m: float) -> bool:
+    """Whether the CoM at com_z_m (m) ends the double support less than below_m (m, the robot's
+    crouch heel_lift_below_m) over the rear tread at rear_z_m (m): the rear leg is folded so far
+    that its flat sole needs more ankle dorsiflexion than the joint allows."""
     return com_z_m - rear_z_m < below_m

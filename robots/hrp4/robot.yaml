@@ -23,6 +23,16 @@ initial_posture_deg:
 com_height_m: 0.760          # CoM above the soles in the stance (computed by urdf_gen)
 fall_base_height_m: 0.40     # waist frame below this height above the ground: fallen
 head_height_m: 1.445         # top of the head above the soles in the stance
+# Kinematics in a crouch (fmus/kinematics/crouch.py, toe_off.py). With the trunk upright the IK
+# reaches the CoM at the end of a 0.28 m-stride single support down to about h = 0.72 m; lower,
+# the stance ankle meets its -56.7 deg dorsiflexion limit: the chest (CHEST_P, up to +30 deg)
+# leans forward from 0 at lean_start_m to lean_max_deg at lean_full_m. The rear heel lifts in a
+# double support that ends with the CoM less than heel_lift_below_m above the rear tread.
+crouch:
+  lean_start_m: 0.72
+  lean_full_m: 0.58
+  lean_max_deg: 25.0
+  heel_lift_below_m: 0.65
 # IS-MPC parameters, paper section 7 (mass_kg is filled in from the URDF by load_robot).
 mpc:
   delta_s: 0.01

@@ -20,7 +20,15 @@
 # The overhang over x in [2.7, 3.2] m has its bottom at 1.33 m: the head (0.685 m above the
 # CoM) at h = 0.70 m would reach 1.385 m, so the robot must crouch; the planner caps h at
 # 1.33 - 0.75 (head clearance with 0.065 m margin) = 0.58 m under it and blends back to
-# 0.70 m over two steps before and after (footsteps 7-13, stood up before the switch).
+# 0.70 m over two steps before and after (footsteps 7-13, stood up before the switch). The
+# crouch thus begins on tread 3: h is 0.66 m and 0.62 m for the last two steps down, and the
+# robot lands on the floor at h = 0.58 m. HRP-4's legs reach this crouch at the 0.28 m stride
+# only with the chest leaned forward (up to 25 deg, robots/hrp4/robot.yaml `crouch`) and the
+# rear heel lifted at the end of each crouched double support: upright and flat-footed, the
+# stance and rear ankles meet their -56.7 deg dorsiflexion limit.
+# In PyBullet the robot walks up, over the top, down and under the overhang to the switch at
+# 16 s (CoM height error 0.030 m, no overhang contact); after the switch it falls running at
+# 18.7 s (5.9 m): running in physics is an open limit (README "Physics").
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: stairs, crouch and walk-to-run transition without a fall,
