@@ -222,11 +222,9 @@ def test_swing_lands_flat_on_a_stair_or_a_ramp(height_m, slope_deg):
     # the sole normal is the ground normal (ramp rising along +x)
     normal = np.array([-math.sin(slope), 0.0, math.cos(slope)])
     assert np.allclose(kin.right_sole.rotation[:, 2], normal, atol=1e-4)
-    # the swing apex clears the higher of the two grounds by the swing height; stepping down,
-    # by STEP_DOWN_APEX_M = 0.04 m (the tread the foot leaves only has to be cleared at its edge)
+    # the swing apex clears the higher of the two grounds
     apex = max(k.right_sole.translation[2] for t, _, k in log if t < 0.7)
-    expected_m = 0.04 if height_m < 0.0 else max(height_m, 0.0) + 0.05
-    assert apex == pytest.approx(expected_m, abs=1e-3)
+    assert apex == pytest.approx(max(height_m, 0.0) + 0.05, abs=1e-3)
     assert max(np.linalg.norm(k.com_m - com(t)) for t, _, k in log) < 1e-3
 
 

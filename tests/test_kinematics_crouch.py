@@ -57,3 +57,23 @@ def test_leaning_the_chest_lets_a_deep_crouch_reach_its_com():
     leaned = _com_error_m(controller, com_m, stance, swing, controller.crouch_lean.lean_rad(0.58))
     assert upright > 0.03
     assert leaned < 0.01
+
+
+@pytest.mark.parametrize("mode", ["walk", "run"])
+def test_the_chest_leans_at_a_bounded_rate_in_a_walking_crouch_and_stays_upright_for_a_run(mode):
+    controller = KinematicController.from_robot(load_robot("hrp4"), swing_height_m=0.05)
+    start = controller.reset()
+    left, right = start.left_sole, start.right_sole
+    com_m = controller.ik.kinematics(start.q, jacobians=False).com_m
+    plan = Plan((Footstep(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.2, "walk", 0.60, "both"),
+                 Footstep(left.x_m, left.y_m, 0.0, 0.0, 1.2, 0.7, 0.2, mode, 0.60, "left"),
+                 Footstep(0.25, right.y_m, 0.0, 0.0, 2.1, 0.7, 0.2, mode, 0.60, "right")))
+    leans = []
+    for k in range(1, 101):
+        controller.step(0.01 * k, com_m, np.zeros(3), plan)
+        leans.append(controller.state.lean_rad)
+    if mode == "run":
+        assert max(leans) == 0.0
+    else:
+        assert np.all(np.diff(leans) <= 0.5 * 0.01 + 1e-12)               # LEAN_RATE_RADPS
+        assert leans[-1] == pytest.approx(controller.crouch_lean.lean_rad(0.60))

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from ismpc.fmus.common.errors import PlanError
-from ismpc.fmus.kinematics.swing import (FootPose, plan_swing, quintic, retarget_swing, sole_rotation,
-                                           swing_apex_z_m)
+from ismpc.fmus.kinematics.swing import FootPose, plan_swing, quintic, retarget_swing, sole_rotation
 
 LIFTOFF = FootPose(0.0, -0.09, 0.0, 0.0, 0.0)
 TARGET = FootPose(0.30, -0.10, 0.10, 0.3, 0.0)   # a stair step 0.1 m up, turned by 0.3 rad
@@ -154,18 +153,3 @@ def test_invalid_swing_timing_and_height_raise():
         plan_swing(LIFTOFF, TARGET, 1.0, 0.9, 0.05)
     with pytest.raises(PlanError, match="negative"):
         plan_swing(LIFTOFF, TARGET, 1.0, 1.5, -0.01)
-
-
-def test_a_step_down_rises_only_a_little_above_the_tread_it_leaves():
-    upper = FootPose(0.0, -0.1, 0.10)
-    lower = FootPose(0.28, -0.1, 0.0)
-    swing = plan_swing(upper, lower, 1.0, 1.7, 0.09)
-    z = np.array([swing.sample(t).pose.z_m for t in _times(1.0, 1.7)])
-    # STEP_DOWN_APEX_M = 0.04 m above the upper tread (0.14 m), not 0.09 m (0.19 m)
-    assert z.max() == pytest.approx(0.14, abs=1e-9)
-    assert swing_apex_z_m(0.10, 0.0, 0.09) == pytest.approx(0.14)
-    # never below the swing height above the lower tread, for a small drop
-    assert swing_apex_z_m(0.03, 0.0, 0.09) == pytest.approx(0.09)
-    # level ground and steps up: the swing height above the higher ground
-    assert swing_apex_z_m(0.0, 0.005, 0.09) == pytest.approx(0.095)
-    assert swing_apex_z_m(0.0, 0.10, 0.09) == pytest.approx(0.19)

@@ -264,8 +264,10 @@ class KinematicController:
                 if foot.lifted is not None:
                     poses[side], twists[side] = foot.lifted
                     foot.lifted = poses[side]
-        # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset)
-        lean_target_rad = (0.0 if self.crouch_lean is None
+        # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset);
+        # a plan that runs keeps the trunk upright (the lean is a walking crouch's)
+        running = any(step.mode == "run" for step in plan.footsteps)
+        lean_target_rad = (0.0 if self.crouch_lean is None or running
                            else self.crouch_lean.lean_rad(plan_height_m(plan, schedule.step_index, t_s)))
         max_change_rad = LEAN_RATE_RADPS * max(t_s - self.state.t_s, 0.0)
         lean_rad = self.state.lean_rad + min(max(lean_target_rad - self.state.lean_rad, -max_change_rad),

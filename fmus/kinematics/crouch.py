@@ -8,7 +8,7 @@ hips, which then move back over the ankle. The lean grows linearly with the dept
 crouch below start_m, from 0 to max_rad at full_m (``CrouchLean``, per robot: robot.yaml
 ``crouch``), and follows the plan's reference CoM height h(t), blended over each double support
 as the MPC's (paper eq. (11)), so that it changes slowly and continuously. The waist stays
-upright: only the chest joint leans.
+upright: only the chest joint leans. The controller applies it to walking plans only.
 """
 from __future__ import annotations
 

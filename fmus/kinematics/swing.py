@@ -7,10 +7,9 @@ R = R_y(-slope) R_z(yaw): the sole lies flat on the ramp, toes pointing along ya
 
 x, y, yaw and slope follow one quintic each from the lift-off state to the target
 with zero velocity and acceleration at touchdown. z follows two quintics joined at
-the apex, max(z_liftoff, z_target) + apex_height_m (stepping down: at most
-STEP_DOWN_APEX_M above the tread left, ``swing_apex_z_m``), reached halfway through
-the swing with zero vertical velocity and acceleration; the foot therefore never
-rises above the apex and lands with zero vertical velocity and acceleration.
+the apex, max(z_liftoff, z_target) + apex_height_m, reached halfway through the
+swing with zero vertical velocity and acceleration; the foot therefore never rises
+above the apex and lands with zero vertical velocity and acceleration.
 
 When the target moves during the swing (footstep adaptation), ``retarget_swing``
 re-plans every polynomial from the current position, velocity and acceleration
@@ -201,22 +200,6 @@ def retarget_swing(trajectory: SwingTrajectory, t_s: float, target: FootPose,
                    touchdown_s, trajectory.liftoff_z_m)
 
 
-# A foot stepping down from a higher tread only has to clear that tread's edge: its apex is at
-# most STEP_DOWN_APEX_M above the tread it leaves (and apex_height_m above the lower one), so that
-# the rear leg, folded behind a CoM already going down, is not asked to lift the foot higher.
-STEP_DOWN_APEX_M = 0.04
-STEP_DOWN_MIN_M = 0.01
-
-
-def swing_apex_z_m(liftoff_z_m: float, target_z_m: float, apex_height_m: float) -> float:
-    """Apex height (m) of a swing from ground at liftoff_z_m to target_z_m (m): apex_height_m
-    above the higher of the two; stepping down, capped at STEP_DOWN_APEX_M above the tread left
-    (never below apex_height_m above the lower one)."""
-    if liftoff_z_m - target_z_m > STEP_DOWN_MIN_M:
-        return max(target_z_m + apex_height_m, liftoff_z_m + min(apex_height_m, STEP_DOWN_APEX_M))
-    return max(liftoff_z_m, target_z_m) + apex_height_m
-
-
 def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity: np.ndarray,
             acceleration: np.ndarray, target: FootPose, touchdown_s: float,
             liftoff_ground_z_m: float) -> SwingTrajectory:
@@ -226,7 +209,7 @@ def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity:
         hold = tuple(quintic(t_s, t_s, (0, 0, 0), (g, 0, 0)) for g in goal)
         return replace(trajectory, apex_s=t_s, touchdown_s=max(touchdown_s, t_s), target=target,
                        axes=(hold[0], hold[1], hold[3], hold[4]), rise=hold[2], fall=hold[2])
-    apex_z_m = swing_apex_z_m(liftoff_ground_z_m, goal[2], trajectory.apex_height_m)
+    apex_z_m = max(liftoff_ground_z_m, goal[2]) + trajectory.apex_height_m
     # Never lower an apex still ahead: the re-planned rise is then the old one plus a monotone
     # correction, so it cannot overshoot, and the clearance planned at lift-off is kept.
     apex_z_m = max(apex_z_m, trajectory.apex_z_m, pose[2])
