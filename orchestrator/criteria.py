@@ -28,6 +28,8 @@ class RunRecord:
     fell_at_s: float | None = None
     fall_reason: str | None = None
     overhang_contact: np.ndarray | bool = False   # (N,) per tick, or one flag for the run
+    phase: np.ndarray | None = None           # (N,) MPC phase of each tick ("single", "double", "flight")
+    sole_contact: np.ndarray | None = None    # (N,) a sole touched the ground during the tick; None: unmeasured
 
     def __post_init__(self) -> None:
         n = np.shape(self.t_s)[0] if np.ndim(self.t_s) == 1 else -1
@@ -37,6 +39,9 @@ class RunRecord:
             if np.shape(getattr(self, name)) != shape:
                 raise IsmpcError(f"RunRecord.{name} has shape {np.shape(getattr(self, name))}, "
                                  f"expected {shape} (N = len(t_s) samples)")
+        for name in ("phase", "sole_contact"):
+            if getattr(self, name) is not None and np.shape(getattr(self, name)) != (n,):
+                raise IsmpcError(f"RunRecord.{name} has shape {np.shape(getattr(self, name))}, expected ({n},)")
         if np.ndim(self.overhang_contact) not in (0, 1) or (
                 np.ndim(self.overhang_contact) == 1 and len(self.overhang_contact) != n):
             raise IsmpcError("RunRecord.overhang_contact must be one bool or one per sample")
@@ -49,10 +54,11 @@ class RunRecord:
         contact = self.overhang_contact
         if np.ndim(contact) == 1:
             contact = np.asarray(contact)[keep]
+        phase, sole = (None if v is None else np.asarray(v)[keep] for v in (self.phase, self.sole_contact))
         return RunRecord(np.asarray(self.t_s)[keep], np.asarray(self.com_position_m)[keep],
                          np.asarray(self.com_height_ref_m)[keep],
                          np.asarray(self.commanded_vx_mps)[keep], self.fell_at_s,
-                         self.fall_reason, contact)
+                         self.fall_reason, contact, phase, sole)
 
 
 @dataclass(frozen=True)
@@ -91,6 +97,21 @@ def max_speed_mps(record: RunRecord, window_s: float = SPEED_WINDOW_S) -> float 
     ok = end < len(t)
     start, end = np.nonzero(ok)[0], end[ok]
     return float(np.max((x[end] - x[start]) / (t[end] - t[start])))
+
+
+def flight_counts(record: RunRecord) -> tuple[int | None, int | None]:
+    """(planned flight phases, those during which no sole touched the ground): a flight phase is a
+    maximal run of consecutive ticks whose MPC phase is "flight"; one that the record ends inside
+    (a fall) counts only up to there. None where the record has no phases or no contact data."""
+    if record.phase is None:
+        return None, None
+    flight = np.asarray(record.phase) == "flight"
+    starts = np.flatnonzero(flight & ~np.concatenate([[False], flight[:-1]]))
+    if record.sole_contact is None:
+        return len(starts), None
+    label = np.cumsum(np.isin(np.arange(len(flight)), starts))   # number of the flight each tick is in
+    touched = set(label[flight & np.asarray(record.sole_contact, dtype=bool)])
+    return len(starts), len(starts) - len(touched)
 
 
 def _no_overhang_contact(record: RunRecord) -> CriterionResult:
@@ -153,8 +174,11 @@ def evaluate_criteria(criteria: Criteria, record: RunRecord) -> dict[str, Criter
 def record_metrics(record: RunRecord) -> dict[str, float | str | None]:
     """The metrics of summary.json that come from the record itself (see summary.METRICS)."""
     t = np.asarray(record.t_s, dtype=float)
+    flights, airborne = flight_counts(record.upto_fall())
     return {
         "sim_time_s": float(t[-1]) if len(t) else 0.0,
+        "flights": flights,
+        "flights_airborne": airborne,
         "progress_m": progress_m(record),
         "max_speed_mps": max_speed_mps(record),
         "fell_at_s": record.fell_at_s,

@@ -27,6 +27,7 @@ class PlantState:
     base_position_m: np.ndarray | None = None
     base_orientation_quat_xyzw: np.ndarray | None = None
     joint_positions_rad: dict | None = None
+    sole_contact: bool | None = None   # a sole touched the ground during the last step; None: not measured
 
 
 class ModelPlant:
@@ -113,7 +114,7 @@ class PybulletPhysicsPlant:
         return PlantState(m.t_s, np.array(m.com_position_m), np.array(m.com_velocity_mps), m.fallen,
                           m.fall_reason, m.overhang_contact, m.left_force_N, m.right_force_N,
                           np.array(m.zmp_m), np.array(m.base_position_m),
-                          np.array(m.base_orientation_quat_xyzw), dict(m.joint_positions_rad))
+                          np.array(m.base_orientation_quat_xyzw), dict(m.joint_positions_rad), m.sole_contact)
 
     def push(self, force_N, duration_s: float) -> None:
         self.sim.apply_push(np.asarray(force_N, float), duration_s)

@@ -107,7 +107,7 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "log.mcap"
     wall0 = time.perf_counter()
-    ts, coms, zrefs, vxs, overhang = [], [], [], [], []
+    ts, coms, zrefs, vxs, overhang, phases, soles = [], [], [], [], [], [], []
     fell_at, fall_reason, status, reason = None, None, "completed", ""
     tick_ms: list[float] = []
     chain = None
@@ -178,6 +178,8 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
                         zrefs.append(out.com_height_ref_m)
                         vxs.append(chain.planner.commanded_vx_mps(t))
                         overhang.append(bool(ps.overhang_contact))
+                        phases.append(out.phase)
+                        soles.append(ps.sole_contact)
                         if on_progress is not None and k % 50 == 0:
                             on_progress(the_plant.t_s, scenario.duration_s)
                         if ps.fallen:
@@ -199,7 +201,9 @@ def run_scenario(scenario: Scenario, runs_dir: str | Path = "runs", plant: str =
         log.write("/events", ts[-1] if ts else 0.0, {"kind": "run_end", "detail": status})
     wall = time.perf_counter() - wall0
     record = RunRecord(np.array(ts, float), np.array(coms, float).reshape(-1, 3), np.array(zrefs, float),
-                       np.array(vxs, float), fell_at, fall_reason, np.array(overhang, bool))
+                       np.array(vxs, float), fell_at, fall_reason, np.array(overhang, bool),
+                       np.array(phases, dtype=object).reshape(-1),
+                       None if None in soles else np.array(soles, bool).reshape(-1))
     results = evaluate_criteria(scenario.criteria, record) if len(ts) else {}
     metrics = record_metrics(record) if len(ts) else {"sim_time_s": 0.0}
     metrics.update({"wall_time_s": wall,

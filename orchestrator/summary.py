@@ -31,6 +31,10 @@ METRICS: dict[str, str] = {
     "fell_at_s": "simulated time of the fall, s; null when the robot did not fall",
     "mpc_tick_ms_median": "median wall time of one MPC tick (QP-z and QP-xy), ms",
     "qp_failures": "MPC ticks whose QP failed and used the fallback",
+    "flights": "planned flight phases (running) started before the end or the fall; null without "
+               "MPC phases",
+    "flights_airborne": "of those, the flights during which no sole touched the ground (physics plant); "
+                        "null on the model plant",
     "fall_reason": "how the robot fell (which link touched the ground, or base too low); null "
                    "when it did not fall",
 }

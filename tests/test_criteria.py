@@ -6,7 +6,8 @@ import pytest
 
 from ismpc.fmus.common.errors import IsmpcError
 from ismpc.orchestrator.criteria import (CriterionResult, RunRecord, com_x_speed_mps,
-                                         evaluate_criteria, max_speed_mps, record_metrics)
+                                         evaluate_criteria, flight_counts, max_speed_mps,
+                                         record_metrics)
 from ismpc.orchestrator.scenario import Criteria
 from ismpc.orchestrator.summary import METRICS, build_summary, write_summary
 
@@ -115,6 +116,25 @@ def test_metrics_from_the_record():
     assert m["fell_at_s"] is None and m["fall_reason"] is None
 
 
+def test_flights_and_airborne_flights_are_counted_per_flight_phase():
+    stance, flight = ["single"] * 4, ["flight"] * 3
+    phase = np.array(stance + flight + stance + flight + stance + flight + ["single"], dtype=object)
+    t = DT_S * np.arange(len(phase))
+    contact = phase != "flight"
+    contact[len(stance) * 2 + len(flight) + 1] = True      # the second flight touches the ground once
+    com = np.column_stack([t, 0 * t, 0.7 + 0 * t])
+    rec = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=phase, sole_contact=contact)
+    assert flight_counts(rec) == (3, 2)
+    assert record_metrics(rec)["flights"] == 3 and record_metrics(rec)["flights_airborne"] == 2
+    # a fall in the second flight: only the flights started before it count
+    fell = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, fell_at_s=t[len(stance) * 2 + len(flight)],
+                     phase=phase, sole_contact=contact)
+    assert record_metrics(fell)["flights"] == 2
+    # no contact data (the model plant), no phases
+    assert flight_counts(RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=phase)) == (3, None)
+    assert flight_counts(RunRecord(t, com, 0.7 + 0 * t, np.nan * t)) == (None, None)
+
+
 def test_record_shapes_are_checked():
     t = np.arange(5.0)
     with pytest.raises(IsmpcError, match=r"com_position_m has shape \(5, 2\), expected \(5, 3\)"):
@@ -135,7 +155,8 @@ def test_summary_shape_matches_scenarios_md(tmp_path):
                      "min_progress_m": {"passed": True, "value": pytest.approx(7.2), "limit": 6.0}},
         "metrics": {"sim_time_s": 10.0, "wall_time_s": 4.0, "real_time_factor": 2.5,
                     "progress_m": pytest.approx(7.2), "max_speed_mps": 0.72, "fell_at_s": None,
-                    "mpc_tick_ms_median": 0.4, "qp_failures": 0, "fall_reason": None},
+                    "mpc_tick_ms_median": 0.4, "qp_failures": 0, "flights": None, "flights_airborne": None,
+                    "fall_reason": None},
     }
     assert list(summary["metrics"]) == list(METRICS)
     path = write_summary(tmp_path / "runs" / "stairs-walk-run", summary)

@@ -135,6 +135,19 @@ def test_a_short_drop_lands_on_the_feet_without_a_fall(spec):
         assert m.total_force_N == pytest.approx(spec.mass_kg * GRAVITY_MPS2, rel=0.05)
 
 
+def test_sole_contact_covers_every_physics_step_since_the_last_measurement(spec):
+    drop_m = 0.05
+    landing_s = math.sqrt(2.0 * drop_m / GRAVITY_MPS2)          # 0.10 s of free fall
+    with PybulletPlant(spec) as plant:
+        plant.reset(lift_m=drop_m)
+        plant.step(0.5 * landing_s - (0.5 * landing_s) % 0.001)  # half way down: airborne throughout
+        assert not plant.measure().sole_contact
+        plant.step(0.1)                                          # lands during this step
+        assert plant.measure().sole_contact
+        plant.step(0.5)
+        assert plant.measure().sole_contact                      # standing
+
+
 def test_world_boxes_have_their_top_faces_at_the_terrain_heights():
     terrain = Terrain(
         patches=(Patch((-1.0, 1.0), (-1.0, 1.0), 0.0), Patch((1.0, 1.3), (-1.0, 1.0), 0.08),

@@ -36,6 +36,7 @@ class Measurement:
     fall_reason: str                      # "" while not fallen
     fall_time_s: float | None
     overhang_contact: bool                # some link touched an overhang since the last measure()
+    sole_contact: bool                    # a sole touched the ground in a physics step since the last measure()
 
     @property
     def total_force_N(self) -> float:
@@ -78,17 +79,21 @@ def summarize_contacts(points, robot: RobotBody, world: World) -> ContactSummary
     return ContactSummary(force[left], force[right], zmp, non_foot, overhang)
 
 
-def events_only(points, robot: RobotBody, world: World) -> tuple[int | None, bool]:
-    """(a non-foot link touching the ground or None, any overhang contact): the per-substep check."""
+def events_only(points, robot: RobotBody, world: World) -> tuple[int | None, bool, bool]:
+    """(a non-foot link touching the ground or None, any overhang contact, a sole pressing on the
+    ground with more than CONTACT_FORCE_MIN_N): the per-substep check."""
     feet = set(robot.foot_links.values())
-    non_foot, overhang = None, False
+    non_foot, overhang, sole = None, False, False
     for pt in points:
         body_b = pt[_BODY_B]
         if body_b in world.overhang_ids:
             overhang = True
-        elif non_foot is None and body_b in world.ground_ids and pt[_LINK_A] not in feet:
-            non_foot = pt[_LINK_A]
-    return non_foot, overhang
+        elif body_b in world.ground_ids:
+            if pt[_LINK_A] in feet:
+                sole = sole or pt[_NORMAL_FORCE] > CONTACT_FORCE_MIN_N
+            elif non_foot is None:
+                non_foot = pt[_LINK_A]
+    return non_foot, overhang, sole
 
 
 def frozen(values) -> np.ndarray:

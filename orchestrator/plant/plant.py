@@ -94,6 +94,7 @@ class PybulletPlant:
         self._pushes: list[list] = []      # [force_N, physics steps left]
         self._fall_reason, self._fall_time_s = "", None
         self._overhang = False
+        self._sole_contact = False
         self._wall_start = time.perf_counter()
         self._targets = dict(self.spec.initial_posture_rad)
         self._moving = False
@@ -182,8 +183,9 @@ class PybulletPlant:
                 self._pushes = [p for p in self._pushes if p[1] > 0]
             step_simulation()
             self._tick += 1
-            link, overhang = events_only(contact_points(bodyA=body.body_id), body, self.world)
+            link, overhang, sole = events_only(contact_points(bodyA=body.body_id), body, self.world)
             self._overhang |= overhang
+            self._sole_contact |= sole
             if link is not None:
                 self._fall(f"link {body.link_names[link]} touched the ground")
         self._check_base_height()
@@ -204,7 +206,8 @@ class PybulletPlant:
             self._fall(f"base {height:.3f} m above the ground, below {self.spec.fall_base_height_m} m")
 
     def measure(self) -> Measurement:
-        """The current state; overhang_contact covers the physics steps since the last measure()."""
+        """The current state; overhang_contact and sole_contact cover the physics steps since the last
+        measure()."""
         c, body = self.client, self.body
         com, com_vel = whole_body_com(c, body)
         pos, quat = base_pose(c, body)
@@ -214,7 +217,9 @@ class PybulletPlant:
         names = self.spec.joint_names
         contacts = summarize_contacts(c.getContactPoints(bodyA=body.body_id), body, self.world)
         overhang = self._overhang or contacts.overhang
-        self._overhang = False
+        on_ground_N = contacts.left_force_N + contacts.right_force_N
+        sole_contact = self._sole_contact or on_ground_N > CONTACT_FORCE_MIN_N
+        self._overhang = self._sole_contact = False
         return Measurement(
             t_s=self.t_s, com_position_m=frozen(com), com_velocity_mps=frozen(com_vel),
             base_position_m=frozen(pos), base_orientation_quat_xyzw=frozen(quat),
@@ -226,7 +231,8 @@ class PybulletPlant:
             left_contact=contacts.left_force_N > CONTACT_FORCE_MIN_N,
             right_contact=contacts.right_force_N > CONTACT_FORCE_MIN_N,
             zmp_m=frozen(contacts.zmp_m), fallen=bool(self._fall_reason),
-            fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang)
+            fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang,
+            sole_contact=sole_contact)
 
     def real_time_factor(self) -> float:
         """Simulated time over wall time since the last reset (> 1: faster than real time)."""
