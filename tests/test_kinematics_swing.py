@@ -50,6 +50,22 @@ def test_apex_is_the_configured_height_above_the_higher_ground():
     assert np.all(np.diff(z[: len(z) // 2]) >= -1e-12) and np.all(np.diff(z[len(z) // 2:]) <= 1e-12)
 
 
+def test_a_running_takeoff_leaves_the_ground_with_the_body_and_lands_at_rest():
+    level = FootPose(0.6, -0.09, 0.0)
+    at_rest = plan_swing(LIFTOFF, level, 0.0, 0.6, APEX_M)
+    running = plan_swing(LIFTOFF, level, 0.0, 0.6, APEX_M, liftoff_velocity_z_mps=0.65)
+    assert running.sample(0.0).velocity == pytest.approx([0.0, 0.0, 0.65, 0.0, 0.0])
+    # 50 ms into the flight: 2 mm of clearance from rest, 3 cm leaving with the body
+    assert at_rest.sample(0.05).pose.z_m < 0.003 and running.sample(0.05).pose.z_m > 0.025
+    z = np.array([running.sample(t).pose.z_m for t in _times(0.0, 0.6)])
+    assert z.min() >= -1e-12 and z.max() < APEX_M + 0.005          # a few mm past the apex at most
+    end = running.sample(0.6 - 1e-9)
+    assert np.allclose(end.pose.as_array(), level.as_array(), atol=1e-9)
+    assert np.allclose(end.velocity, 0.0, atol=1e-6)
+    with pytest.raises(PlanError, match="into the ground"):
+        plan_swing(LIFTOFF, level, 0.0, 0.6, APEX_M, liftoff_velocity_z_mps=-0.1)
+
+
 def test_swing_is_c2_inside_and_matches_its_own_derivatives():
     swing = _swing()
     t = _times(1.0, 1.6)

@@ -8,8 +8,10 @@ R = R_y(-slope) R_z(yaw): the sole lies flat on the ramp, toes pointing along ya
 x, y, yaw and slope follow one quintic each from the lift-off state to the target
 with zero velocity and acceleration at touchdown. z follows two quintics joined at
 the apex, max(z_liftoff, z_target) + apex_height_m, reached halfway through the
-swing with zero vertical velocity and acceleration; the foot therefore never rises
-above the apex and lands with zero vertical velocity and acceleration.
+swing with zero vertical velocity and acceleration; a foot lifting off at rest
+therefore never rises above the apex, and every foot lands with zero vertical
+velocity and acceleration. A running take-off leaves the ground moving up with the
+body (see plan_swing); its rise may then pass the apex by a few millimetres.
 
 When the target moves during the swing (footstep adaptation), ``retarget_swing``
 re-plans every polynomial from the current position, velocity and acceleration
@@ -165,27 +167,38 @@ def _unwrap_near(angle_rad: float, reference_rad: float) -> float:
 
 
 def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_s: float,
-               apex_height_m: float, clearance: SoleClearance | None = None) -> SwingTrajectory:
-    """Swing from a foot at rest on the ground at liftoff_s to target at touchdown_s
-    (clearance: the terrain under the sole, to pass risers; None: level ground assumed)."""
+               apex_height_m: float, clearance: SoleClearance | None = None,
+               liftoff_velocity_z_mps: float = 0.0) -> SwingTrajectory:
+    """Swing from a foot on the ground at liftoff_s to target at touchdown_s (clearance: the
+    terrain under the sole, to pass risers; None: level ground assumed).
+
+    liftoff_velocity_z_mps (>= 0): the vertical velocity the foot leaves the ground with; 0 (a
+    walking step): it starts at rest. A running take-off gives the body's vertical velocity,
+    so that the leg stops extending when the flight begins instead of pressing the sole on
+    along the ground (a quintic from rest leaves a 0.06 m apex swing 2 mm above the ground
+    50 ms after lift-off)."""
+    if liftoff_velocity_z_mps < 0.0:
+        raise PlanError(f"lift-off velocity {liftoff_velocity_z_mps} m/s points into the ground: give >= 0")
     if not touchdown_s >= liftoff_s:
         raise PlanError(f"swing touchdown at {touchdown_s:.4f} s precedes lift-off at {liftoff_s:.4f} s: "
                         "the plan's step timing must increase")
     if apex_height_m < 0.0:
         raise PlanError(f"swing apex height {apex_height_m} m is negative: give a height >= 0 m")
     rest = np.zeros(5)
+    start_velocity = np.array([0.0, 0.0, liftoff_velocity_z_mps, 0.0, 0.0])
     trajectory = SwingTrajectory(
         liftoff_s=liftoff_s, apex_s=0.5 * (liftoff_s + touchdown_s), touchdown_s=touchdown_s,
         apex_height_m=apex_height_m, liftoff_z_m=liftoff.z_m, apex_z_m=liftoff.z_m, target=liftoff,
         axes=(), rise=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
         fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)), clearance=clearance,
     )
-    best = _replan(trajectory, liftoff_s, liftoff.as_array(), rest, rest, target, touchdown_s, liftoff.z_m)
+    best = _replan(trajectory, liftoff_s, liftoff.as_array(), start_velocity, rest, target, touchdown_s,
+                   liftoff.z_m)
     if clearance is not None and not clearance.level:
         duration_s = touchdown_s - liftoff_s
         for fraction in EARLY_APEX_FRACTIONS:
             early = _replan(replace(trajectory, apex_s=liftoff_s + fraction * duration_s), liftoff_s,
-                            liftoff.as_array(), rest, rest, target, touchdown_s, liftoff.z_m)
+                            liftoff.as_array(), start_velocity, rest, target, touchdown_s, liftoff.z_m)
             if early.move_end_s - early.move_start_s > best.move_end_s - best.move_start_s + 0.02 * duration_s:
                 best = early
     return best
