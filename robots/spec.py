@@ -37,6 +37,7 @@ class RobotSpec:
     planner: dict[str, float]             # alpha, T_bar_s, L_bar_m, L_max_m, double_support_fraction,
                                           # foot_distance_m
     joint_names: tuple[str, ...]          # actuated joints in URDF order
+    arm_swing: dict[str, Any] | None = None   # ismpc.fmus.kinematics.arm_swing.ArmSwing fields; None: none
 
     def mpc_params(self):
         """The MPC parameters as an MpcParams (ConfigError if a field is unknown)."""
@@ -111,5 +112,17 @@ def load_robot(name: str) -> RobotSpec:
         com_height_m=float(_require(data, "com_height_m", where)),
         fall_base_height_m=float(_require(data, "fall_base_height_m", where)),
         head_height_m=float(_require(data, "head_height_m", where)),
-        mpc=mpc, planner=planner, joint_names=joint_names,
+        mpc=mpc, planner=planner, joint_names=joint_names, arm_swing=_arm_swing(data, joint_names, where),
     )
+
+
+def _arm_swing(data: dict, joint_names: tuple[str, ...], where: str) -> dict[str, Any] | None:
+    """The optional arm_swing mapping of robot.yaml, its joints checked against the URDF."""
+    arm = data.get("arm_swing")
+    if arm is None:
+        return None
+    for key in ("left_joint", "right_joint"):
+        if _require(arm, key, f"{where}: arm_swing") not in joint_names:
+            raise ConfigError(f"{where}: arm_swing.{key} names unknown joint {arm[key]!r}; "
+                              f"valid: {', '.join(joint_names)}")
+    return dict(arm)

@@ -20,6 +20,7 @@ import pinocchio as pin
 from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.common.terrain import Terrain
+from ismpc.fmus.kinematics.arm_swing import ArmSwing
 from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
@@ -111,14 +112,17 @@ class KinematicController:
     iterations_per_tick: at most this many IK iterations per step(), fewer once every task
     error is within tolerance_m (m, and the same number in rad). toe_off_foot_length_m: sole
     length (m) about whose toe edge the rear foot lifts its heel before a step down (toe_off);
-    None: feet stay flat on the ground.
+    None: feet stay flat on the ground. arm_swing: it drives the shoulder pitch joints (against
+    the legs on running steps, at the stance angles otherwise), the IK the other joints; None:
+    the IK moves every joint.
     """
 
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
                  initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
                  weights: IkWeights = IkWeights(), iterations_per_tick: int = 4,
                  tolerance_m: float = 1e-5, waist_frame: str | None = None,
-                 clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None) -> None:
+                 clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None,
+                 arm_swing: ArmSwing | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -131,6 +135,9 @@ class KinematicController:
         self.swing_height_m = swing_height_m
         self.clearance = clearance
         self.toe_off_foot_length_m = toe_off_foot_length_m
+        self.arm_swing = arm_swing
+        self._arm_joints = () if arm_swing is None else tuple(
+            self.ik.joint_names.index(n) for n in (arm_swing.left_joint, arm_swing.right_joint))
         self.iterations_per_tick = iterations_per_tick
         self.tolerance_m = tolerance_m
         self.state: ControllerState | None = None
@@ -144,6 +151,8 @@ class KinematicController:
         foot lifts its heel before a step down."""
         delta_s = float(spec.mpc["delta_s"]) if delta_s is None else delta_s
         kwargs.setdefault("waist_frame", spec.base_link)
+        if spec.arm_swing is not None:
+            kwargs.setdefault("arm_swing", ArmSwing(**spec.arm_swing))
         if terrain is not None:
             kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
             kwargs.setdefault("toe_off_foot_length_m", spec.foot_length_m)
@@ -252,6 +261,8 @@ class KinematicController:
                     foot.lifted = poses[side]
         targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
                                 weights["left"], weights["right"])
+        if self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"]):
+            targets = replace(targets, fixed_joints=self._arm_joints)
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
                                tolerance_m=self.tolerance_m, tolerance_rad=self.tolerance_m)
         self.state.q, self.state.t_s = result.q, t_s
@@ -262,6 +273,21 @@ class KinematicController:
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _swing_arms(self, plan: Plan, step_index: int, left: FootPose, right: FootPose) -> bool:
+        """The arm swing owns the shoulder pitch joints: it moves them in the IK state toward their
+        swing on a running step (a flight follows its single support), toward the stance angles
+        otherwise, and the IK leaves them there
+        (True); without an arm swing the IK moves every joint (False)."""
+        if self.arm_swing is None:
+            return False
+        steps = plan.footsteps
+        running = step_index < len(steps) and steps[step_index].mode == "run"
+        offsets = self.arm_swing.offsets_rad(left, right) if running else (0.0, 0.0)
+        q, reference = self.state.q, self.ik.reference_posture_rad
+        for joint, offset in zip(self._arm_joints, offsets):
+            q[7 + joint] = self.arm_swing.toward(q[7 + joint], reference[joint] + offset, self.delta_s)
+        return True
 
     def _heel_lift(self, t_s: float, plan: Plan, schedule, side: str, pose: FootPose):
         """(pose, twist) of a rear foot lifting its heel in the double support before the CoM

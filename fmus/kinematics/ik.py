@@ -5,7 +5,7 @@ orientation (3), optionally the waist (base link) orientation (3), and a posture
 Each Gauss-Newton step solves
 
     min_dq  sum_i w_i |J_i dq - e_i|^2 + w_posture |dq - N p|^2 + lambda |dq|^2
-    s.t.    q_min - q_j <= dq_j <= q_max - q_j          (actuated joints)
+    s.t.    q_min - q_j <= dq_j <= q_max - q_j          (actuated joints; dq_j = 0 for fixed ones)
 
 where e_i are the task errors, p the posture error (zero on the base) and N the
 null-space projector of the stacked task Jacobian. Because N p lies in the null
@@ -186,6 +186,9 @@ class WholeBodyIk:
         gradient = -(jac.T @ (row_w * err)) - w.posture * null_posture
         lower = np.concatenate([np.full(6, -1e20), self.lower_rad - q[7:]])
         upper = np.concatenate([np.full(6, 1e20), self.upper_rad - q[7:]])
+        if targets.fixed_joints:
+            fixed = 6 + np.asarray(targets.fixed_joints, dtype=int)
+            lower[fixed], upper[fixed] = 0.0, 0.0
         dq = np.linalg.solve(hessian, -gradient)
         if np.any(dq < lower - 1e-12) or np.any(dq > upper + 1e-12):
             dq = self._solve_boxed(hessian, gradient, lower, upper)

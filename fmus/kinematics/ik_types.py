@@ -38,6 +38,7 @@ class IkTargets:
     waist_rotation_in_world: np.ndarray | None = None   # None: the torso's target rotation
     left_weight: float = 1.0     # scale of the left sole task weights (a swing foot may yield)
     right_weight: float = 1.0
+    fixed_joints: tuple[int, ...] = ()   # actuated joints (solver order) the IK leaves where they are
 
 
 @dataclass(frozen=True)

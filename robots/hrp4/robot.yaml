@@ -48,3 +48,9 @@ planner:
   L_max_m: 0.35
   double_support_fraction: 0.25
   foot_distance_m: 0.25      # = lateral displacement l
+# Arm swing on running steps (paper section 7.2: the gait's frequency, an empirical amplitude):
+# shoulder pitch = stance angle +/- gain_radpm * (left sole - right sole along the heading).
+arm_swing:
+  left_joint: L_SHOULDER_P
+  right_joint: R_SHOULDER_P
+  gain_radpm: 0.8
