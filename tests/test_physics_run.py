@@ -1,0 +1,40 @@
+"""Running in PyBullet: HRP-4 on the paper's 7.2 plan (scenarios/paper/run_flat.yaml).
+
+Through run_scenario(..., plant="pybullet", controllers="inprocess"). A planned flight counts as
+airborne when no sole touched the ground in any physics step of its control periods (the plant's
+sole_contact, the summary's flights / flights_airborne).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from ismpc.orchestrator.runner import run_scenario
+from ismpc.orchestrator.scenario import load_scenario
+
+RUN_FLAT = Path(__file__).resolve().parent.parent / "scenarios" / "paper" / "run_flat.yaml"
+
+
+def _metrics(tmp_path, *overrides):
+    result = run_scenario(load_scenario(RUN_FLAT, list(overrides)), runs_dir=tmp_path, plant="pybullet",
+                          controllers="inprocess")
+    return result, result.summary["metrics"]
+
+
+def test_the_first_ten_running_steps_fly_without_touching_the_ground(tmp_path):
+    # the walking step, then 4.6 s of running (t = 2.4 .. 7.0 s): ten 0.15 s flights
+    _, m = _metrics(tmp_path, "duration_s=7.0")
+    assert m["fell_at_s"] is None, m["fall_reason"]
+    assert m["flights"] == 10
+    assert m["flights_airborne"] == 10
+    assert m["progress_m"] > 2.0       # the plan: 3.3 m; a robot shuffling in place stays near 0
+
+
+@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.4 m/s instead of the plan's "
+                   "0.67 m/s (2.5 m behind the MPC's CoM after the twenty steps) and falls in the stopping "
+                   "walk (README, Physics)")
+def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
+    result, m = _metrics(tmp_path)
+    assert result.passed, result.summary["criteria"]
+    assert m["flights"] == 20 and m["flights_airborne"] == 20
