@@ -7,7 +7,12 @@
 # footsteps follow (x = 0.45 .. 6.15 m, running from t = 2.4 s to 11.4 s), then three walking
 # footsteps (strides 0.3, 0.2, 0.15 m) stop the robot, which stands at x = 6.8 m from
 # t = 13.4 s. Feet at +/-0.09 m with l = 0.18 m, as in walk_variable_height.yaml (see there).
-# The paper's arm swing in running belongs to the kinematic controller, not to this file.
+# The paper's arm swing in running belongs to the kinematic controller (HRP-4's arm_swing in
+# robots/hrp4/robot.yaml), not to this file.
+#
+# In PyBullet (README, Physics) all twenty running steps are taken with airborne flights, but at
+# about 0.4 m/s instead of 0.67 m/s, and the robot falls in the stopping walk (11.95 s, 3.63 m
+# with --controllers inprocess): the criteria below are not met there yet.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: twenty running steps with flight phases and the stop, without a fall.

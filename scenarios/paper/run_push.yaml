@@ -12,6 +12,10 @@
 # Each gives the 38 kg robot about 7.5 N s / 38 kg = 0.2 m/s sideways (and the first also
 # 0.13 m/s forward); the lateral kinematic box leaves +/-0.06 m of footstep adaptation.
 #
+# In PyBullet (README, Physics; --controllers inprocess) the robot falls at 8.52 s, after the
+# second push (12 of 13 flights airborne); without footstep adaptation at 6.63 s, after the
+# first one. On the model plant the file passes and fails without adaptation as described.
+#
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: withstands both pushes to the end (without footstep adaptation it falls).
 # - min_progress_m 6.0: as run_flat (the plan ends standing at x = 6.8 m); the pushes are
