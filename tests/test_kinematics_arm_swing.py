@@ -62,6 +62,7 @@ def test_shoulders_swing_against_the_legs_when_running_and_hold_when_walking():
         (walking if t < steps[1].start_s else running).append((q[li] - ref[li], q[ri] - ref[ri], out))
     assert max(abs(a) + abs(b) for a, b, _ in walking) < 1e-12          # held at the stance angles
     assert max(abs(a) for a, _, _ in running) > 0.1                     # swinging on the running steps
-    for a, b, out in running[10:]:                                       # caught up after 0.1 s
+    for (a0, _, _), (a, b, out) in zip(running[9:], running[10:]):      # caught up after 0.1 s
         assert a == pytest.approx(-b, abs=1e-9)                          # in antiphase
         assert a == pytest.approx(SWING.offsets_rad(out.left_sole, out.right_sole)[0], abs=1e-9)
+        assert out.joint_velocities_radps["L_SHOULDER_P"] == pytest.approx((a - a0) / 0.01, abs=1e-6)

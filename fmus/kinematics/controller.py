@@ -261,33 +261,36 @@ class KinematicController:
                     foot.lifted = poses[side]
         targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
                                 weights["left"], weights["right"])
-        if self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"]):
+        arm_rates = self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"])
+        if arm_rates is not None:
             targets = replace(targets, fixed_joints=self._arm_joints)
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
                                tolerance_m=self.tolerance_m, tolerance_rad=self.tolerance_m)
         self.state.q, self.state.t_s = result.q, t_s
         v = self.ik.velocities(result.kinematics, np.asarray(com_ref_velocity_mps, dtype=float),
-                               twists["left"], twists["right"], weights["left"], weights["right"])
+                               twists["left"], twists["right"], weights["left"], weights["right"],
+                               targets.fixed_joints, arm_rates)
         agrees = phase is None or (
             phase.phase == schedule.phase
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
 
-    def _swing_arms(self, plan: Plan, step_index: int, left: FootPose, right: FootPose) -> bool:
+    def _swing_arms(self, plan: Plan, step_index: int, left: FootPose, right: FootPose) -> np.ndarray | None:
         """The arm swing owns the shoulder pitch joints: it moves them in the IK state toward their
         swing on a running step (a flight follows its single support), toward the stance angles
-        otherwise, and the IK leaves them there
-        (True); without an arm swing the IK moves every joint (False)."""
+        otherwise, and the IK leaves them there. Returns their rates over this tick (rad/s);
+        None without an arm swing (the IK moves every joint)."""
         if self.arm_swing is None:
-            return False
+            return None
         steps = plan.footsteps
         running = step_index < len(steps) and steps[step_index].mode == "run"
         offsets = self.arm_swing.offsets_rad(left, right) if running else (0.0, 0.0)
         q, reference = self.state.q, self.ik.reference_posture_rad
+        before = q[7 + np.array(self._arm_joints)]
         for joint, offset in zip(self._arm_joints, offsets):
             q[7 + joint] = self.arm_swing.toward(q[7 + joint], reference[joint] + offset, self.delta_s)
-        return True
+        return (q[7 + np.array(self._arm_joints)] - before) / self.delta_s
 
     def _heel_lift(self, t_s: float, plan: Plan, schedule, side: str, pose: FootPose):
         """(pose, twist) of a rear foot lifting its heel in the double support before the CoM

@@ -235,19 +235,29 @@ class WholeBodyIk:
         return IkResult(q, errors, iterations, self._within(errors, tolerance_m, tolerance_rad), kin)
 
     def velocities(self, kin: TaskKinematics, com_velocity_mps: np.ndarray, left_sole_twist: np.ndarray,
-                   right_sole_twist: np.ndarray, left_weight: float = 1.0, right_weight: float = 1.0) -> np.ndarray:
+                   right_sole_twist: np.ndarray, left_weight: float = 1.0, right_weight: float = 1.0,
+                   fixed_joints: tuple[int, ...] = (), fixed_rates_radps: np.ndarray | None = None) -> np.ndarray:
         """Generalised velocity (nv) realising the task velocities (torso and waist angular velocity zero).
 
         Twists are (linear m/s, angular rad/s) in world axes; weighted damped least squares with
-        the IK weights, no limits (a feed-forward for joint servos).
+        the IK weights, no limits (a feed-forward for joint servos). fixed_joints (actuated joints,
+        solver order) move at fixed_rates_radps (rad/s, zero if None); the others make up for them.
         """
         w = self.weights
         jac = self._stacked_jacobian(kin)
         rhs = np.concatenate([com_velocity_mps, left_sole_twist, right_sole_twist, np.zeros(3)]
                              + ([np.zeros(3)] if kin.waist_jacobian is not None else []))
         row_w = self.row_weights(left_weight, right_weight)
-        hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(self.model.nv)
-        return np.linalg.solve(hessian, jac.T @ (row_w * rhs))
+        v = np.zeros(self.model.nv)
+        fixed = 6 + np.asarray(fixed_joints, dtype=int)
+        if len(fixed):
+            v[fixed] = 0.0 if fixed_rates_radps is None else fixed_rates_radps
+            rhs = rhs - jac[:, fixed] @ v[fixed]
+        free = np.setdiff1d(np.arange(self.model.nv), fixed)
+        jac = jac[:, free]
+        hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(len(free))
+        v[free] = np.linalg.solve(hessian, jac.T @ (row_w * rhs))
+        return v
 
     def row_weights(self, left_scale: float = 1.0, right_scale: float = 1.0) -> np.ndarray:
         """Weight of each task row; the sole rows scaled by left_scale and right_scale."""
