@@ -31,9 +31,9 @@ def test_the_first_eight_running_steps_fly_without_touching_the_ground(tmp_path)
     assert m["progress_m"] > 1.5        # the plan: 2.65 m
 
 
-@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.4 m/s instead of the plan's "
-                   "0.67 m/s (2.5 m behind the MPC's CoM after the twenty steps) and falls in the stopping "
-                   "walk (README, Physics)")
+@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.45 m/s instead of the plan's "
+                   "0.67 m/s (about 2 m behind the MPC's CoM after the twenty steps) and falls after the "
+                   "stop (README, Physics)")
 def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
     result, m = _metrics(tmp_path)
     assert result.passed, result.summary["criteria"]

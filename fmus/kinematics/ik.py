@@ -186,10 +186,14 @@ class WholeBodyIk:
         gradient = -(jac.T @ (row_w * err)) - w.posture * null_posture
         lower = np.concatenate([np.full(6, -1e20), self.lower_rad - q[7:]])
         upper = np.concatenate([np.full(6, 1e20), self.upper_rad - q[7:]])
-        if targets.fixed_joints:
+        dq = np.zeros(self.model.nv)
+        if targets.fixed_joints:     # the fixed joints are out of the step (the box keeps them there)
             fixed = 6 + np.asarray(targets.fixed_joints, dtype=int)
             lower[fixed], upper[fixed] = 0.0, 0.0
-        dq = np.linalg.solve(hessian, -gradient)
+            free = np.setdiff1d(np.arange(self.model.nv), fixed)
+            dq[free] = np.linalg.solve(hessian[np.ix_(free, free)], -gradient[free])
+        else:
+            dq = np.linalg.solve(hessian, -gradient)
         if np.any(dq < lower - 1e-12) or np.any(dq > upper + 1e-12):
             dq = self._solve_boxed(hessian, gradient, lower, upper)
         dq = np.clip(dq, lower, upper)

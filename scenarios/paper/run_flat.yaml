@@ -11,8 +11,8 @@
 # robots/hrp4/robot.yaml), not to this file.
 #
 # In PyBullet (README, Physics) all twenty running steps are taken with airborne flights, but at
-# about 0.4 m/s instead of 0.67 m/s, and the robot falls in the stopping walk (11.95 s, 3.63 m
-# with --controllers inprocess): the criteria below are not met there yet.
+# about 0.45 m/s instead of 0.67 m/s, and the robot falls after the stop (14.7 s, 4.65 m with
+# --controllers inprocess): the criteria below are not met there yet.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: twenty running steps with flight phases and the stop, without a fall.
