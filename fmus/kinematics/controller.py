@@ -22,6 +22,7 @@ import pinocchio as pin
 from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.common.terrain import Terrain
+from ismpc.fmus.kinematics.arm_swing import ArmSwing
 from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
@@ -120,7 +121,8 @@ class KinematicController:
     None: feet stay flat on the ground. crouch_lean: the chest's forward lean from the plan's
     reference CoM height (None: upright); crouch_heel_lift_below_m: the rear heel also lifts when
     the double support ends with the CoM less than this (m) above the rear tread (None: only before
-    a step down).
+    a step down). arm_swing: it drives the shoulder pitch joints (against the legs on running
+    steps, at the stance angles otherwise), the IK the other joints; None: the IK moves every joint.
     """
 
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
@@ -128,7 +130,8 @@ class KinematicController:
                  weights: IkWeights = IkWeights(), iterations_per_tick: int = 4,
                  tolerance_m: float = 1e-5, waist_frame: str | None = None,
                  clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None,
-                 crouch_lean: CrouchLean | None = None, crouch_heel_lift_below_m: float | None = None) -> None:
+                 crouch_lean: CrouchLean | None = None, crouch_heel_lift_below_m: float | None = None,
+                 arm_swing: ArmSwing | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -143,6 +146,9 @@ class KinematicController:
         self.toe_off_foot_length_m = toe_off_foot_length_m
         self.crouch_lean = crouch_lean
         self.crouch_heel_lift_below_m = crouch_heel_lift_below_m
+        self.arm_swing = arm_swing
+        self._arm_joints = () if arm_swing is None else tuple(
+            self.ik.joint_names.index(n) for n in (arm_swing.left_joint, arm_swing.right_joint))
         self.iterations_per_tick = iterations_per_tick
         self.tolerance_m = tolerance_m
         self.state: ControllerState | None = None
@@ -160,6 +166,8 @@ class KinematicController:
             kwargs.setdefault("crouch_lean", CrouchLean(spec.crouch["lean_start_m"], spec.crouch["lean_full_m"],
                                                         math.radians(spec.crouch["lean_max_deg"])))
             kwargs.setdefault("crouch_heel_lift_below_m", spec.crouch["heel_lift_below_m"])
+        if spec.arm_swing is not None:
+            kwargs.setdefault("arm_swing", ArmSwing(**spec.arm_swing))
         if terrain is not None:
             kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
             kwargs.setdefault("toe_off_foot_length_m", spec.foot_length_m)
@@ -247,8 +255,10 @@ class KinematicController:
                     liftoff_s = wanted.liftoff_s if t_s - wanted.liftoff_s <= self.delta_s else t_s
                     liftoff_s = min(liftoff_s, t_s)
                     start = foot.pose if foot.lifted is None else foot.lifted
+                    # a running take-off (the flight begins): the foot leaves the ground with the body
+                    rise_mps = max(0.0, float(com_ref_velocity_mps[2])) if schedule.phase == "flight" else 0.0
                     foot.swing = plan_swing(start, target, liftoff_s, wanted.touchdown_s, self.swing_height_m,
-                                            self.clearance)
+                                            self.clearance, rise_mps)
                     foot.on_ground, foot.lifted = False, None
                 elif foot.swing.target != target or abs(foot.swing.touchdown_s - wanted.touchdown_s) > 1e-9:
                     foot.swing = retarget_swing(foot.swing, t_s, target, wanted.touchdown_s)
@@ -275,16 +285,36 @@ class KinematicController:
         self.state.lean_rad = lean_rad
         targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
                                 weights["left"], weights["right"], lean_rad)
+        arm_rates = self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"])
+        if arm_rates is not None:
+            targets = replace(targets, fixed_joints=self._arm_joints)
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
                                tolerance_m=self.tolerance_m, tolerance_rad=self.tolerance_m)
         self.state.q, self.state.t_s = result.q, t_s
         v = self.ik.velocities(result.kinematics, np.asarray(com_ref_velocity_mps, dtype=float),
-                               twists["left"], twists["right"], weights["left"], weights["right"])
+                               twists["left"], twists["right"], weights["left"], weights["right"],
+                               targets.fixed_joints, arm_rates)
         agrees = phase is None or (
             phase.phase == schedule.phase
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _swing_arms(self, plan: Plan, step_index: int, left: FootPose, right: FootPose) -> np.ndarray | None:
+        """The arm swing owns the shoulder pitch joints: it moves them in the IK state toward their
+        swing on a running step (a flight follows its single support), toward the stance angles
+        otherwise, and the IK leaves them there. Returns their rates over this tick (rad/s);
+        None without an arm swing (the IK moves every joint)."""
+        if self.arm_swing is None:
+            return None
+        steps = plan.footsteps
+        running = step_index < len(steps) and steps[step_index].mode == "run"
+        offsets = self.arm_swing.offsets_rad(left, right) if running else (0.0, 0.0)
+        q, reference = self.state.q, self.ik.reference_posture_rad
+        before = q[7 + np.array(self._arm_joints)]
+        for joint, offset in zip(self._arm_joints, offsets):
+            q[7 + joint] = self.arm_swing.toward(q[7 + joint], reference[joint] + offset, self.delta_s)
+        return (q[7 + np.array(self._arm_joints)] - before) / self.delta_s
 
     def _heel_lift(self, t_s: float, plan: Plan, schedule, side: str, pose: FootPose):
         """(pose, twist) of a rear foot lifting its heel in the double support before the CoM

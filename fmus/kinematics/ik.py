@@ -5,7 +5,7 @@ orientation (3), optionally the waist (base link) orientation (3), and a posture
 Each Gauss-Newton step solves
 
     min_dq  sum_i w_i |J_i dq - e_i|^2 + w_posture |dq - N p|^2 + lambda |dq|^2
-    s.t.    q_min - q_j <= dq_j <= q_max - q_j          (actuated joints)
+    s.t.    q_min - q_j <= dq_j <= q_max - q_j          (actuated joints; dq_j = 0 for fixed ones)
 
 where e_i are the task errors, p the posture error (zero on the base) and N the
 null-space projector of the stacked task Jacobian. Because N p lies in the null
@@ -186,7 +186,14 @@ class WholeBodyIk:
         gradient = -(jac.T @ (row_w * err)) - w.posture * null_posture
         lower = np.concatenate([np.full(6, -1e20), self.lower_rad - q[7:]])
         upper = np.concatenate([np.full(6, 1e20), self.upper_rad - q[7:]])
-        dq = np.linalg.solve(hessian, -gradient)
+        dq = np.zeros(self.model.nv)
+        if targets.fixed_joints:     # the fixed joints are out of the step (the box keeps them there)
+            fixed = 6 + np.asarray(targets.fixed_joints, dtype=int)
+            lower[fixed], upper[fixed] = 0.0, 0.0
+            free = np.setdiff1d(np.arange(self.model.nv), fixed)
+            dq[free] = np.linalg.solve(hessian[np.ix_(free, free)], -gradient[free])
+        else:
+            dq = np.linalg.solve(hessian, -gradient)
         if np.any(dq < lower - 1e-12) or np.any(dq > upper + 1e-12):
             dq = self._solve_boxed(hessian, gradient, lower, upper)
         dq = np.clip(dq, lower, upper)
@@ -232,19 +239,29 @@ class WholeBodyIk:
         return IkResult(q, errors, iterations, self._within(errors, tolerance_m, tolerance_rad), kin)
 
     def velocities(self, kin: TaskKinematics, com_velocity_mps: np.ndarray, left_sole_twist: np.ndarray,
-                   right_sole_twist: np.ndarray, left_weight: float = 1.0, right_weight: float = 1.0) -> np.ndarray:
+                   right_sole_twist: np.ndarray, left_weight: float = 1.0, right_weight: float = 1.0,
+                   fixed_joints: tuple[int, ...] = (), fixed_rates_radps: np.ndarray | None = None) -> np.ndarray:
         """Generalised velocity (nv) realising the task velocities (torso and waist angular velocity zero).
 
         Twists are (linear m/s, angular rad/s) in world axes; weighted damped least squares with
-        the IK weights, no limits (a feed-forward for joint servos).
+        the IK weights, no limits (a feed-forward for joint servos). fixed_joints (actuated joints,
+        solver order) move at fixed_rates_radps (rad/s, zero if None); the others make up for them.
         """
         w = self.weights
         jac = self._stacked_jacobian(kin)
         rhs = np.concatenate([com_velocity_mps, left_sole_twist, right_sole_twist, np.zeros(3)]
                              + ([np.zeros(3)] if kin.waist_jacobian is not None else []))
         row_w = self.row_weights(left_weight, right_weight)
-        hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(self.model.nv)
-        return np.linalg.solve(hessian, jac.T @ (row_w * rhs))
+        v = np.zeros(self.model.nv)
+        fixed = 6 + np.asarray(fixed_joints, dtype=int)
+        if len(fixed):
+            v[fixed] = 0.0 if fixed_rates_radps is None else fixed_rates_radps
+            rhs = rhs - jac[:, fixed] @ v[fixed]
+        free = np.setdiff1d(np.arange(self.model.nv), fixed)
+        jac = jac[:, free]
+        hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(len(free))
+        v[free] = np.linalg.solve(hessian, jac.T @ (row_w * rhs))
+        return v
 
     def row_weights(self, left_scale: float = 1.0, right_scale: float = 1.0) -> np.ndarray:
         """Weight of each task row; the sole rows scaled by left_scale and right_scale."""
