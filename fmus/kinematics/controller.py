@@ -301,13 +301,13 @@ class KinematicController:
         return self._output(result, v, poses["left"], poses["right"], agrees)
 
     def _swing_arms(self, plan: Plan, step_index: int, left: FootPose, right: FootPose) -> np.ndarray | None:
-        """The arm swing owns the shoulder pitch joints: it moves them in the IK state toward their
-        swing on a running step (a flight follows its single support), toward the stance angles
-        otherwise, and the IK leaves them there. Returns their rates over this tick (rad/s);
-        None without an arm swing (the IK moves every joint)."""
-        if self.arm_swing is None:
-            return None
+        """While the plan runs, the arm swing owns the shoulder pitch joints: it moves them in the IK
+        state toward their swing on a running step (a flight follows its single support), toward
+        the stance angles otherwise, and the IK leaves them there. Returns their rates over this
+        tick (rad/s); None without an arm swing or on a walking plan (the IK moves every joint)."""
         steps = plan.footsteps
+        if self.arm_swing is None or not any(step.mode == "run" for step in steps):
+            return None    # a walking plan: the IK moves the arms too
         running = step_index < len(steps) and steps[step_index].mode == "run"
         offsets = self.arm_swing.offsets_rad(left, right) if running else (0.0, 0.0)
         q, reference = self.state.q, self.ik.reference_posture_rad

@@ -28,7 +28,8 @@
 # stance and rear ankles meet their -56.7 deg dorsiflexion limit.
 # In PyBullet the robot walks up, over the top, down and under the overhang to the switch at
 # 16 s (CoM height error 0.029 m, no overhang contact); after the switch it falls running at
-# 18.6 s (6.5 m): running in physics is an open limit (README "Physics").
+# 23.4 s (10.2 m, 13 of 15 flights airborne): running in physics is an open limit (README
+# "Physics").
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: stairs, crouch and walk-to-run transition without a fall,
