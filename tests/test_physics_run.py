@@ -38,3 +38,23 @@ def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
     result, m = _metrics(tmp_path)
     assert result.passed, result.summary["criteria"]
     assert m["flights"] == 20 and m["flights_airborne"] == 20
+
+
+RUN_PUSH = RUN_FLAT.with_name("run_push.yaml")
+
+
+@pytest.mark.parametrize("adaptation", [True, False])
+def test_footstep_adaptation_absorbs_the_papers_pushes_while_running(tmp_path, adaptation):
+    """Paper 7.2: (50, 75, 0) N at 5.15 s and (0, 75, 0) N at 8.3 s, 0.1 s each, while running.
+    With footstep adaptation the robot is still running 1.5 s after the second push; with the
+    footsteps pinned to the plan the first push makes it fall. (The whole file does not pass in
+    physics: the robot falls later, in the stopping walk; README, Physics.)"""
+    scenario = load_scenario(RUN_PUSH, ["duration_s=9.8", f"mpc.footstep_adaptation={str(adaptation).lower()}"])
+    assert [p.t_s for p in scenario.pushes] == [5.15, 8.3]
+    result = run_scenario(scenario, runs_dir=tmp_path, plant="pybullet", controllers="inprocess")
+    m = result.summary["metrics"]
+    if adaptation:
+        assert m["fell_at_s"] is None, m["fall_reason"]
+        assert m["flights_airborne"] >= 0.8 * m["flights"] > 0
+    else:
+        assert m["fell_at_s"] is not None and 5.15 < m["fell_at_s"] < 8.3
