@@ -276,8 +276,8 @@ class KinematicController:
                     foot.lifted = poses[side]
         # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset);
         # a plan that runs keeps the trunk upright (the lean is a walking crouch's)
-        running = any(step.mode == "run" for step in plan.footsteps)
-        lean_target_rad = (0.0 if self.crouch_lean is None or running
+        plan_runs = any(step.mode == "run" for step in plan.footsteps)
+        lean_target_rad = (0.0 if self.crouch_lean is None or plan_runs
                            else self.crouch_lean.lean_rad(plan_height_m(plan, schedule.step_index, t_s)))
         max_change_rad = LEAN_RATE_RADPS * max(t_s - self.state.t_s, 0.0)
         lean_rad = self.state.lean_rad + min(max(lean_target_rad - self.state.lean_rad, -max_change_rad),
@@ -285,7 +285,8 @@ class KinematicController:
         self.state.lean_rad = lean_rad
         targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
                                 weights["left"], weights["right"], lean_rad)
-        arm_rates = self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"])
+        arm_rates = (self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"])
+                     if plan_runs else None)
         if arm_rates is not None:
             targets = replace(targets, fixed_joints=self._arm_joints)
         result = self.ik.solve(self.state.q, targets, max_iterations=self.iterations_per_tick,
@@ -304,10 +305,11 @@ class KinematicController:
         """While the plan runs, the arm swing owns the shoulder pitch joints: it moves them in the IK
         state toward their swing on a running step (a flight follows its single support), toward
         the stance angles otherwise, and the IK leaves them there. Returns their rates over this
-        tick (rad/s); None without an arm swing or on a walking plan (the IK moves every joint)."""
+        tick (rad/s); None without an arm swing (the IK moves every joint). step() calls it for
+        running plans only: a walking plan leaves the arms to the IK."""
+        if self.arm_swing is None:
+            return None
         steps = plan.footsteps
-        if self.arm_swing is None or not any(step.mode == "run" for step in steps):
-            return None    # a walking plan: the IK moves the arms too
         running = step_index < len(steps) and steps[step_index].mode == "run"
         offsets = self.arm_swing.offsets_rad(left, right) if running else (0.0, 0.0)
         q, reference = self.state.q, self.ik.reference_posture_rad

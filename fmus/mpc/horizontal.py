@@ -67,11 +67,12 @@ class HorizontalProblem:
     first_interval: tuple     # (Phi, B, D) of the interval [t_k, t_k + delta], for the prediction
 
 
-def _rotated(tl: Timeline, support: np.ndarray, footstep_yaws: list[float]) -> bool:
+def _rotated(tl: Timeline, support: np.ndarray, footstep_indices: np.ndarray) -> bool:
     """True when some region of the problem is rotated off the world axes (x and y couple)."""
-    if not any(footstep_yaws) and not any(f.yaw_rad for f in tl.footsteps):
-        return False     # every orientation is exactly zero
-    yaws = np.concatenate([tl.yaw_rad[:len(support)][support], footstep_yaws])
+    if not any(f.yaw_rad for f in tl.footsteps):
+        return False     # every orientation of the window (and so every sample's) is exactly zero
+    yaws = np.concatenate([tl.yaw_rad[:len(support)][support],
+                           [tl.footsteps[j].yaw_rad for j in footstep_indices]])
     return bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
 
 
@@ -83,6 +84,7 @@ class _Layout:
     diag: np.ndarray        # flat indices into (n1, n1) of the ZMP diagonal
     upper: np.ndarray       # ... of its super- and sub-diagonal
     lower: np.ndarray
+    f_diag: np.ndarray      # ... of the footstep diagonal
     axis_rows: np.ndarray   # (C + 2F, n1): the ZMP identity and the footstep identity of one axis
 
 
@@ -100,7 +102,7 @@ def _layout(C: int, F: int, P: int) -> _Layout:
         axis_rows[C + np.arange(F), C + np.arange(F)] = 1.0
         lay = _layouts[key] = _Layout(rows=np.arange(P + 1), diag=ar * (n1 + 1),
                                       upper=ar[:-1] * n1 + ar[1:], lower=ar[1:] * n1 + ar[:-1],
-                                      axis_rows=axis_rows)
+                                      f_diag=(C + np.arange(F)) * (n1 + 1), axis_rows=axis_rows)
     return lay
 
 
@@ -215,7 +217,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     slot_used[fv.var_slot[var]] = True
     diag_f = np.where(slot_used, 2.0 * params.beta_xy, 1.0)
     H1[C:, C:] = 2.0 * (WvC.T @ sWvC)
-    H1.reshape(-1)[(C * n1 + C)::(n1 + 1)] += diag_f
+    flat[lay.f_diag] += diag_f
     cand = np.zeros((F, 2))
     cand[fv.var_slot[var]] = fv.xy_m[var]
     res = sup[:, None] * c_xy[:C]                 # (C, 2)
@@ -227,7 +229,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     qs = (q2[:, 0].copy(), q2[:, 1].copy())
 
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
-    coupled = _rotated(tl, support, [steps[j].yaw_rad for j in fv.indices])
+    coupled = _rotated(tl, support, fv.indices)
     (lb, ub), (kr, kc, kv), (lk, uk) = _footstep_rows(params, fv, steps, t_k_s, swing_foot_xy)
     Ck = np.zeros((2 * F, 2 * n1))
     Ck[kr, kc] = kv

@@ -53,7 +53,6 @@ class VerticalModel:
         # on level ground (no tilted support in the horizon) g'_z = g throughout
         self.g_level = np.full(C, g)
         self.g_level.setflags(write=False)
-        self.Sz_g_level, self.Sv_g_level = self.Sz @ self.g_level, self.Sv @ self.g_level
 
     def gravity_normal(self, tl: Timeline) -> np.ndarray:
         """g'_z per interval: the gravity component normal to the support patch (eq. (25))."""
@@ -68,24 +67,14 @@ def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float
     p = model.params
     C, g, mg = p.C, p.gravity_mps2, p.mass_kg * p.gravity_mps2
     gz = model.gravity_normal(tl)
-    level = gz is model.g_level
     z_ref = tl.z_mc_m[1:C + 1] + tl.h_m[1:C + 1]                 # eq. (11)
-    z_free = model.n_delta * zdot0_mps
-    z_free += z0_m
-    z_free -= model.Sz_g_level if level else model.Sz @ gz
-    v_free = (zdot0_mps - model.Sv_g_level) if level else (zdot0_mps - model.Sv @ gz)
-    z_free -= z_ref
-    grad = model.AzT @ z_free
-    grad += p.alpha_z * (model.AvT @ v_free)
-    grad *= 2.0
+    z_err = z0_m + model.n_delta * zdot0_mps - model.Sz @ gz - z_ref
+    v_free = zdot0_mps - model.Sv @ gz
+    grad = 2.0 * (model.AzT @ z_err + p.alpha_z * (model.AvT @ v_free))
     grad[0] -= 2.0 * model.beta_w * (f_prev_N / mg)
     # bounds: (9) with the slope-raised minimum in support, (10) in flight
     flight = tl.phase[:C] == FLIGHT
-    if level:
-        lo = np.full(C, p.f_min_N / mg)
-    else:
-        f_min = p.f_min_N + p.mass_kg * g * np.abs(np.sin(tl.slope_rad[:C])) / p.friction_coefficient
-        lo = f_min / mg
+    lo = (p.f_min_N + p.mass_kg * g * np.abs(np.sin(tl.slope_rad[:C])) / p.friction_coefficient) / mg
     hi = np.full(C, INF)
     lo[flight] = 0.0
     hi[flight] = 0.0
