@@ -9,42 +9,146 @@ conditions of the convex problem hold: then x is its unique minimiser. Most tick
 have no active inequality at all, so one Cholesky factor of H (shared by QP-x and QP-y, which
 have the same Hessian) and two triangular solves give the answer. A guess that does not
 settle within max_iter sweeps, or a singular working set, reports failure and the caller
-solves the problem with ProxQP.
+solves the problem with ProxQP. The loops are compiled (see jit.py).
 """
 from __future__ import annotations
 
 import time
 
 import numpy as np
-from scipy.linalg.lapack import dpotrf, dpotrs
 
+from .jit import kernel
 from .qp import Problem, Solution
+
+SOLVED, FAILED, MAX_ITER = 0, 1, 2
+_STATUS = ("ACTIVESET_SOLVED", "ACTIVESET_FAILED", "ACTIVESET_MAX_ITER")
+
+
+@kernel
+def cholesky(H):
+    """(L, ok): lower Cholesky factor of H (LAPACK), ok False when H is not positive definite."""
+    n = H.shape[0]
+    if n == 1:
+        L = np.empty((1, 1))
+        L[0, 0] = np.sqrt(H[0, 0]) if H[0, 0] > 1e-14 else 0.0
+        return L, H[0, 0] > 1e-14
+    for i in range(n):
+        if not H[i, i] > 0.0:
+            return np.zeros((n, n)), False
+    try:
+        L = np.linalg.cholesky(H)
+    except Exception:
+        return np.zeros((n, n)), False
+    return L, True
+
+
+@kernel
+def cho_solve(L, r):
+    """H^-1 r for H = L L' (r a vector)."""
+    n = L.shape[0]
+    y = np.empty(n)
+    for i in range(n):
+        s = r[i]
+        for j in range(i):
+            s -= L[i, j] * y[j]
+        y[i] = s / L[i, i]
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for j in range(i + 1, n):
+            s -= L[j, i] * y[j]
+        y[i] = s / L[i, i]
+    return y
+
+
+@kernel
+def _cho_solve_rows(L, E):
+    """H^-1 E' as an (n, k) array, for the k rows of E."""
+    k, n = E.shape
+    Y = np.empty((n, k))
+    for c in range(k):
+        Y[:, c] = cho_solve(L, E[c])
+    return Y
+
+
+@kernel
+def _solve(L, g, A, b, Cm, l, u, at_lo, at_hi, max_iter, tol, eq_tol):
+    """The active-set iteration. Returns (x, status, at_lo, at_hi)."""
+    m, n = Cm.shape
+    n_eq = A.shape[0]
+    pinned = l >= u              # rows fixed to one value are always held
+    for i in range(m):
+        if pinned[i]:
+            at_lo[i] = True
+            at_hi[i] = False
+    x0 = -cho_solve(L, g)
+    x = x0
+    for _ in range(max_iter):
+        work = np.nonzero(at_lo | at_hi)[0]
+        k = n_eq + work.shape[0]
+        lam = np.zeros(k)
+        if k > 0:
+            E = np.empty((k, n))
+            e = np.empty(k)
+            E[:n_eq] = A
+            e[:n_eq] = b
+            for r in range(work.shape[0]):
+                i = work[r]
+                E[n_eq + r] = Cm[i]
+                e[n_eq + r] = l[i] if at_lo[i] else u[i]
+            Y = _cho_solve_rows(L, E)
+            Ls, ok = cholesky(E @ Y)
+            if not ok:           # dependent working rows
+                return x0, FAILED, at_lo, at_hi
+            lam = cho_solve(Ls, E @ x0 - e)
+            x = x0 - Y @ lam
+        else:
+            x = x0
+        cx = Cm @ x
+        low = cx < l - tol
+        out = low | (cx > u + tol)
+        bad = np.zeros(m, np.bool_)
+        for r in range(work.shape[0]):
+            i = work[r]
+            if out[i]:           # the working rows are not met: a near-singular working set
+                return x0, FAILED, at_lo, at_hi
+            # multiplier signs (lam on the row C_i x - bound = 0): <= 0 at a lower bound,
+            # >= 0 at an upper one; a pinned row takes either sign
+            li = lam[n_eq + r]
+            bad[i] = not pinned[i] and ((at_lo[i] and li > tol) or (at_hi[i] and li < -tol))
+        if not out.any() and not bad.any():
+            if not np.isfinite(x).all():
+                return x0, FAILED, at_lo, at_hi
+            if n_eq and np.abs(A @ x - b).max() > eq_tol:
+                return x0, FAILED, at_lo, at_hi
+            return x, SOLVED, at_lo & ~pinned, at_hi
+        for i in range(m):
+            if bad[i]:
+                at_lo[i] = at_hi[i] = False
+            if out[i]:
+                at_lo[i] = low[i]
+                at_hi[i] = not low[i]
+    return x0, MAX_ITER, at_lo & ~pinned, at_hi
 
 
 def factor_hessian(H: np.ndarray) -> np.ndarray | None:
-    """Upper Cholesky factor of H (LAPACK potrf), or None when H is not positive definite."""
-    c, info = dpotrf(H, lower=0, clean=0)
-    return c if info == 0 else None
+    """Lower Cholesky factor of H, or None when H is not positive definite."""
+    L, ok = cholesky(np.ascontiguousarray(H, dtype=float))
+    return L if ok else None
 
 
 def factor_solve(factor: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """H^-1 rhs from the factor of factor_hessian (rhs a vector or a matrix of columns)."""
-    return dpotrs(factor, rhs, lower=0)[0]
-
-
-def _small_solve(S: np.ndarray, r: np.ndarray) -> np.ndarray | None:
-    """S^-1 r for the (positive definite unless the rows are dependent) Schur complement."""
-    if S.shape[0] == 1:
-        return r / S[0, 0] if S[0, 0] > 1e-14 else None
-    c = factor_hessian(S)
-    return None if c is None else factor_solve(c, r)
+    rhs = np.asarray(rhs, dtype=float)
+    if rhs.ndim == 1:
+        return cho_solve(factor, np.ascontiguousarray(rhs))
+    return _cho_solve_rows(factor, np.ascontiguousarray(rhs.T))
 
 
 def solve_active_set(p: Problem, factor=None, guess_lo: np.ndarray | None = None,
                      guess_hi: np.ndarray | None = None, max_iter: int = 12, tol: float = 1e-10,
                      eq_tol: float = 1e-8
                      ) -> tuple[Solution, np.ndarray, np.ndarray]:
-    """Solve p. factor: cho_factor of p.H (computed when None); guess_lo/guess_hi: rows of p.C
+    """Solve p. factor: factor_hessian(p.H) (computed when None); guess_lo/guess_hi: rows of p.C
     guessed at their lower/upper bound. Returns the solution and the final working sets."""
     t0 = time.perf_counter()
     m = p.C.shape[0]
@@ -52,53 +156,10 @@ def solve_active_set(p: Problem, factor=None, guess_lo: np.ndarray | None = None
     at_lo = np.zeros(m, bool) if guess_lo is None else guess_lo.copy()
     at_hi = np.zeros(m, bool) if guess_hi is None else guess_hi & ~at_lo
     if factor is None:
-        return Solution(None, False, "ACTIVESET_FAILED", 0.0), at_lo, at_hi
-    pinned = p.l >= p.u                     # rows fixed to one value are always held
-    any_pinned = bool(pinned.any())
-    if any_pinned:
-        at_lo |= pinned
-        at_hi &= ~pinned
-    x0 = -factor_solve(factor, p.g)
-    n_eq = p.A.shape[0]
-    l_tol, u_tol = p.l - tol, p.u + tol
-    for _ in range(max_iter):
-        work = at_lo | at_hi
-        any_work = bool(work.any())
-        E, e = (np.vstack([p.A, p.C[work]]), np.concatenate([p.b, np.where(at_lo, p.l, p.u)[work]])
-                ) if any_work else (p.A, p.b)
-        if E.shape[0]:
-            Y = factor_solve(factor, E.T)
-            lam = _small_solve(E @ Y, E @ x0 - e)
-            if lam is None:   # dependent working rows
-                return Solution(None, False, "ACTIVESET_FAILED", 0.0), at_lo, at_hi
-            x = x0 - Y @ lam
-        else:
-            x = x0
-        cx = p.C @ x
-        out = (cx < l_tol) | (cx > u_tol)
-        if any_work:
-            if out[work].any():   # the working rows are not met: a near-singular working set
-                return Solution(None, False, "ACTIVESET_FAILED", 0.0), at_lo, at_hi
-            out &= ~work
-            lam_rows = np.zeros(m)
-            lam_rows[work] = lam[n_eq:]
-            # multiplier signs (lam on the row C_i x - bound = 0): <= 0 at a lower bound,
-            # >= 0 at an upper one; a pinned row takes either sign
-            bad = (at_lo & (lam_rows > tol)) | (at_hi & (lam_rows < -tol))
-            if any_pinned:
-                bad &= ~pinned
-        else:
-            bad = None
-        if not out.any() and (bad is None or not bad.any()):
-            if not np.isfinite(x).all() or np.abs(p.A @ x - p.b).max(initial=0.0) > eq_tol:
-                return Solution(None, False, "ACTIVESET_FAILED", 0.0), at_lo, at_hi
-            ms = (time.perf_counter() - t0) * 1e3
-            return Solution(x, True, "ACTIVESET_SOLVED", ms), at_lo & ~pinned, at_hi
-        low = out & (cx < l_tol)
-        if bad is not None:
-            at_lo &= ~bad
-            at_hi &= ~bad
-        at_lo |= low
-        at_hi |= out & ~low
-    return Solution(None, False, "ACTIVESET_MAX_ITER", (time.perf_counter() - t0) * 1e3), \
-        at_lo & ~pinned, at_hi
+        return Solution(None, False, _STATUS[FAILED], 0.0), at_lo, at_hi
+    c = np.ascontiguousarray
+    x, code, at_lo, at_hi = _solve(factor, c(p.g, dtype=float), c(p.A, dtype=float), c(p.b, dtype=float),
+                                   c(p.C, dtype=float), c(p.l, dtype=float), c(p.u, dtype=float),
+                                   at_lo, at_hi, max_iter, tol, eq_tol)
+    ms = (time.perf_counter() - t0) * 1e3
+    return Solution(x if code == SOLVED else None, code == SOLVED, _STATUS[code], ms), at_lo, at_hi

@@ -10,36 +10,32 @@ from __future__ import annotations
 
 import numpy as np
 
+from .jit import kernel
+
 _LAMBDA_FLIGHT = 1e-12  # below this lambda the interval is ballistic
 
 
+@kernel
 def interval_matrices(lambda_1ps2: np.ndarray, delta_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Phi (N,2,2), B (N,2), D (N,2) for each lambda in lambda_1ps2 (1/s^2), interval delta_s (s)."""
-    lam = np.asarray(lambda_1ps2, dtype=float)
-    n = lam.shape[0]
-    flight = lam <= _LAMBDA_FLIGHT
-    any_flight = bool(flight.any())
-    omega = np.sqrt(np.where(flight, 1.0, lam) if any_flight else lam)
-    ch = np.cosh(omega * delta_s)
-    sh = np.sinh(omega * delta_s)
-    sh_over = sh / omega
-    sh_times = sh * omega
+    n = lambda_1ps2.shape[0]
     phi = np.empty((n, 2, 2))
-    phi[:, 0, 0] = ch
-    phi[:, 0, 1] = sh_over
-    phi[:, 1, 0] = sh_times
-    phi[:, 1, 1] = ch
     b = np.empty((n, 2))
-    b[:, 0] = 1.0 - ch
-    b[:, 1] = -sh_times
     d = np.empty((n, 2))
-    # integral of Phi(delta - s) (0, 1)^T ds over the interval
-    d[:, 0] = (ch - 1.0) / (omega * omega)
-    d[:, 1] = sh_over
-    if any_flight:   # ballistic intervals
-        phi[flight] = ((1.0, delta_s), (0.0, 1.0))
-        b[flight] = 0.0
-        d[flight] = (0.5 * delta_s**2, delta_s)
+    for i in range(n):
+        lam = lambda_1ps2[i]
+        if lam <= _LAMBDA_FLIGHT:   # ballistic interval
+            phi[i, 0, 0], phi[i, 0, 1], phi[i, 1, 0], phi[i, 1, 1] = 1.0, delta_s, 0.0, 1.0
+            b[i, 0] = b[i, 1] = 0.0
+            d[i, 0], d[i, 1] = 0.5 * delta_s * delta_s, delta_s
+            continue
+        omega = np.sqrt(lam)
+        ch = np.cosh(omega * delta_s)
+        sh = np.sinh(omega * delta_s)
+        phi[i, 0, 0], phi[i, 0, 1], phi[i, 1, 0], phi[i, 1, 1] = ch, sh / omega, sh * omega, ch
+        b[i, 0], b[i, 1] = 1.0 - ch, -sh * omega
+        # integral of Phi(delta - s) (0, 1)^T ds over the interval
+        d[i, 0], d[i, 1] = (ch - 1.0) / (omega * omega), sh / omega
     return phi, b, d
 
 
@@ -54,6 +50,7 @@ def propagate_horizontal(x0: np.ndarray, phi: np.ndarray, b: np.ndarray, d: np.n
     return out
 
 
+@kernel
 def stability_row(phi: np.ndarray, b: np.ndarray, d: np.ndarray, omega_lip: float
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Coefficients of the stability constraint (22)/(30) over a control horizon of N = len(phi).
@@ -64,22 +61,20 @@ def stability_row(phi: np.ndarray, b: np.ndarray, d: np.ndarray, omega_lip: floa
     The product Phi(t_{k+C}, t_{k+i+1}) multiplies the input of interval i.
     """
     n = phi.shape[0]
-    # the row G Phi_{n-1} ... Phi_{i+1} for i = n-1 .. 0 by the backward recursion
-    # r <- r Phi_i on plain floats (cheaper than any batched product at this size)
-    p00, p01, p10 = phi[:, 0, 0].tolist(), phi[:, 0, 1].tolist(), phi[:, 1, 0].tolist()
+    c_zmp = np.empty(n)
+    c_dist = np.empty(n)
+    # the row G Phi_{n-1} ... Phi_{i+1} for i = n-1 .. 0 by the backward recursion r <- r Phi_i
     r0, r1 = 1.0, 1.0 / omega_lip
-    rows = [None] * n
     for i in range(n - 1, -1, -1):
-        rows[i] = (r0, r1)
-        c = p00[i]      # Phi_i = [[c, s / w], [w s, c]]
-        r0, r1 = r0 * c + r1 * p10[i], r0 * p01[i] + r1 * c
-    after = np.array(rows)
-    c_state = np.array([r0, r1])    # G Phi(t_{k+C}, t_k)
-    c_zmp = after[:, 0] * b[:, 0] + after[:, 1] * b[:, 1]
-    c_dist = after[:, 0] * d[:, 0] + after[:, 1] * d[:, 1]
+        c_zmp[i] = r0 * b[i, 0] + r1 * b[i, 1]
+        c_dist[i] = r0 * d[i, 0] + r1 * d[i, 1]
+        r0, r1 = r0 * phi[i, 0, 0] + r1 * phi[i, 1, 0], r0 * phi[i, 0, 1] + r1 * phi[i, 1, 1]
+    c_state = np.empty(2)    # G Phi(t_{k+C}, t_k)
+    c_state[0], c_state[1] = r0, r1
     return c_zmp, c_state, c_dist
 
 
+@kernel
 def tail_weights(omega_lip: float, delta_s: float, n_tail: int) -> np.ndarray:
     """Weights of the anticipative tail (23)-(24): n_tail piecewise-constant samples then a constant.
 
@@ -87,8 +82,11 @@ def tail_weights(omega_lip: float, delta_s: float, n_tail: int) -> np.ndarray:
       = sum_i x~_i (e^{-omega i delta} - e^{-omega (i+1) delta}) + x~_last e^{-omega n_tail delta}.
     Returns n_tail + 1 weights (they sum to 1).
     """
-    edges = np.exp(-omega_lip * delta_s * np.arange(n_tail + 1))
     w = np.empty(n_tail + 1)
-    w[:n_tail] = edges[:-1] - edges[1:]
-    w[n_tail] = edges[-1]
+    edge = 1.0
+    for i in range(n_tail):
+        nxt = np.exp(-omega_lip * delta_s * (i + 1))
+        w[i] = edge - nxt
+        edge = nxt
+    w[n_tail] = edge
     return w

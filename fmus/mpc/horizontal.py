@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .dynamics import interval_matrices, stability_row, tail_weights
+from .jit import kernel
 from .params import MpcParams
 from .qp import INF, Problem
 from .timeline import FLIGHT, Timeline, touchdown_s
@@ -76,36 +77,6 @@ def _rotated(tl: Timeline, support: np.ndarray, footstep_indices: np.ndarray) ->
     return bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
 
 
-@dataclass(frozen=True)
-class _Layout:
-    """Index arrays and constant rows of one problem size (built once per size)."""
-
-    rows: np.ndarray        # 0..P
-    diag: np.ndarray        # flat indices into (n1, n1) of the ZMP diagonal
-    upper: np.ndarray       # ... of its super- and sub-diagonal
-    lower: np.ndarray
-    f_diag: np.ndarray      # ... of the footstep diagonal
-    axis_rows: np.ndarray   # (C + 2F, n1): the ZMP identity and the footstep identity of one axis
-
-
-_layouts: dict[tuple[int, int, int], _Layout] = {}
-
-
-def _layout(C: int, F: int, P: int) -> _Layout:
-    key = (C, F, P)
-    lay = _layouts.get(key)
-    if lay is None:
-        n1 = C + F
-        ar = np.arange(C)
-        axis_rows = np.zeros((C + 2 * F, n1))
-        axis_rows[ar, ar] = 1.0
-        axis_rows[C + np.arange(F), C + np.arange(F)] = 1.0
-        lay = _layouts[key] = _Layout(rows=np.arange(P + 1), diag=ar * (n1 + 1),
-                                      upper=ar[:-1] * n1 + ar[1:], lower=ar[1:] * n1 + ar[:-1],
-                                      f_diag=(C + np.arange(F)) * (n1 + 1), axis_rows=axis_rows)
-    return lay
-
-
 def _footstep_rows(params: MpcParams, fv: FootstepVars, steps, t_k_s: float,
                    swing_foot_xy: np.ndarray | None) -> tuple:
     """Ground patch (14) and swing foot (16) as world-frame bounds on the footsteps, and the
@@ -165,6 +136,116 @@ def _footstep_rows(params: MpcParams, fv: FootstepVars, steps, t_k_s: float,
     return (np.array(lb), np.array(ub)), (r_idx, c_idx, vals), (np.array(lk), np.array(uk))
 
 
+@kernel
+def _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept, prev_zmp, alpha, beta,
+                        c_zmp, tw, c_state, x0, y0):
+    """Moving-constraint weights, the per-axis cost and the stability row (no rotation needed).
+
+    Returns Wv (P+1, F), c_xy (P+1, 2): the moving constraint centre mc = Wv f + c_xy (eq. (8)),
+    row i weighing window footstep col_i by 1 - slide_i and col_i + 1 by slide_i; H1 (n1, n1)
+    and q (2, n1): the cost of one axis ||X_z - X_mc||^2 (support samples) + alpha ||Delta X_z||^2
+    + beta ||X_f - X^_f||^2 (flight samples and unused footstep slots get a unit pin); a (n1,)
+    and b (2,): the stability row a . [X_z, X_f] = b of each axis (same a for both)."""
+    P1 = col.shape[0]
+    n1 = C + F
+    Wv = np.zeros((P1, F))
+    c_xy = np.zeros((P1, 2))
+    for i in range(P1):
+        for t in range(2):
+            jj = col[i] + t
+            w = slide[i] if t else 1.0 - slide[i]
+            s = var_slot[jj]
+            if s >= 0:
+                Wv[i, s] += w
+            else:
+                c_xy[i, 0] += w * xy[jj, 0]
+                c_xy[i, 1] += w * xy[jj, 1]
+    # 2 (I + alpha D' diag(keep) D), D the difference matrix (tridiagonal), the first
+    # difference against the previous tick's ZMP when it is kept
+    keep = np.zeros(C)
+    keep[0] = 1.0 if first_kept else 0.0
+    for i in range(1, C):
+        keep[i] = 1.0 if support[i] and support[i - 1] else 0.0
+    H1 = np.zeros((n1, n1))
+    for i in range(C):
+        nxt = keep[i + 1] if i + 1 < C else 0.0
+        H1[i, i] = 2.0 + 2.0 * alpha * (keep[i] + nxt)
+        if i > 0:
+            H1[i - 1, i] = H1[i, i - 1] = -2.0 * alpha * keep[i]
+    diag_f = np.ones(F)
+    cand = np.zeros((F, 2))
+    for jj in range(var_slot.shape[0]):
+        s = var_slot[jj]
+        if s >= 0:
+            diag_f[s] = 2.0 * beta
+            cand[s, 0], cand[s, 1] = xy[jj, 0], xy[jj, 1]
+    q = np.zeros((2, n1))
+    for i in range(C):
+        if not support[i]:
+            continue
+        for s in range(F):
+            H1[i, C + s] = H1[C + s, i] = -2.0 * Wv[i, s]
+            for s2 in range(F):
+                H1[C + s, C + s2] += 2.0 * Wv[i, s] * Wv[i, s2]
+            for k in range(2):
+                q[k, C + s] += 2.0 * Wv[i, s] * c_xy[i, k]
+        q[0, i] = -2.0 * c_xy[i, 0]
+        q[1, i] = -2.0 * c_xy[i, 1]
+    for s in range(F):
+        H1[C + s, C + s] += diag_f[s]
+        for k in range(2):
+            q[k, C + s] -= diag_f[s] * cand[s, k]
+    if first_kept:
+        q[0, 0] -= 2.0 * alpha * prev_zmp[0]
+        q[1, 0] -= 2.0 * alpha * prev_zmp[1]
+    # stability constraint (22)/(24): c_zmp . X_z + c_state . x0 = tail . (Wv f + c)
+    a = np.zeros(n1)
+    a[:C] = c_zmp
+    b = np.zeros(2)
+    for i in range(tw.shape[0]):
+        for s in range(F):
+            a[C + s] -= tw[i] * Wv[C + i, s]
+        b[0] += tw[i] * c_xy[C + i, 0]
+        b[1] += tw[i] * c_xy[C + i, 1]
+    b[0] -= c_state[0] * x0[0] + c_state[1] * x0[1]
+    b[1] -= c_state[0] * y0[0] + c_state[1] * y0[1]
+    return Wv, c_xy, H1, q, a, b
+
+
+@kernel
+def _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, uk):
+    """Inequality rows of QP-x and QP-y when no row couples the axes: ZMP (13) in the moving
+    region, the footstep bounds (14)/(16) and the kinematic rows (15) of each axis.
+    Returns rows (2, C + 2F, n1), lo (2, C + 2F), hi (2, C + 2F)."""
+    n1 = C + F
+    m = C + 2 * F
+    rows = np.zeros((2, m, n1))
+    lo = np.empty((2, m))
+    hi = np.empty((2, m))
+    for k in range(2):
+        half = half_x if k == 0 else half_y
+        for i in range(C):
+            rows[k, i, i] = 1.0
+            for s in range(F):
+                rows[k, i, C + s] = -Wv[i, s]
+            if support[i]:
+                lo[k, i] = c_xy[i, k] - half
+                hi[k, i] = c_xy[i, k] + half
+            else:
+                lo[k, i] = -INF
+                hi[k, i] = INF
+        for s in range(F):
+            rows[k, C + s, C + s] = 1.0
+            lo[k, C + s], hi[k, C + s] = lb[k * F + s], ub[k * F + s]
+            lo[k, C + F + s], hi[k, C + F + s] = lk[k * F + s], uk[k * F + s]
+    for e in range(kr.shape[0]):
+        r, c = kr[e], kc[e]
+        k = r // F
+        if c // n1 == k:     # the other axis' entries are zero when nothing is rotated
+            rows[k, C + F + r - k * F, c - k * n1] = kv[e]
+    return rows, lo, hi
+
+
 def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_m: float,
                 x0: np.ndarray, y0: np.ndarray, t_k_s: float,
                 prev_zmp_xy: np.ndarray | None = None,
@@ -177,106 +258,47 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     """
     C, P, F, d = params.C, params.P, params.max_footsteps, params.delta_s
     g = params.gravity_mps2
-    lay = _layout(C, F, P)
     fv = footstep_vars(tl, t_k_s, F, landed_xy)
     steps = tl.footsteps
     n1 = C + F
 
-    # moving constraint centre, eq. (8): mc = Wv f + c (per axis); row i weighs footsteps
-    # col_i (1 - slide_i) and col_i + 1 (slide_i)
-    col = tl.step - fv.indices[0]
-    var = fv.var_slot >= 0
-    W = np.zeros((P + 1, len(fv.indices)))
-    W[lay.rows, col] = 1.0 - tl.slide
-    W[lay.rows, col + 1] += tl.slide
-    Wv = np.zeros((P + 1, F))
-    Wv[:, fv.var_slot[var]] = W[:, var]
-    c_xy = W[:, ~var] @ fv.xy_m[~var]          # (P+1, 2)
-
     support = tl.phase[:C] != FLIGHT
-    sup = support.astype(float)
-    WvC = Wv[:C]
-    sWvC = sup[:, None] * WvC
-    # per-axis cost: ||X_z - X_mc||^2 (support samples) + alpha ||Delta X_z||^2 + beta ||X_f - X^_f||^2
-    # 2 (I + alpha D' diag(keep) D), D the difference matrix: tridiagonal. Flight samples get
-    # the unit pin instead of the tracking term.
     first_kept = prev_zmp_xy is not None and bool(support[0])
-    keep = np.empty(C)
-    keep[0] = 1.0 if first_kept else 0.0
-    np.logical_and(support[1:], support[:-1], out=keep[1:])
-    alpha = params.alpha_xy
-    diag_z = keep.copy()
-    diag_z[:-1] += keep[1:]
-    H1 = np.zeros((n1, n1))
-    flat = H1.reshape(-1)
-    flat[lay.diag] = 2.0 + (2.0 * alpha) * diag_z
-    flat[lay.upper] = flat[lay.lower] = (-2.0 * alpha) * keep[1:]
-    H1[:C, C:] = -2.0 * sWvC
-    H1[C:, :C] = H1[:C, C:].T
-    slot_used = np.zeros(F, dtype=bool)
-    slot_used[fv.var_slot[var]] = True
-    diag_f = np.where(slot_used, 2.0 * params.beta_xy, 1.0)
-    H1[C:, C:] = 2.0 * (WvC.T @ sWvC)
-    flat[lay.f_diag] += diag_f
-    cand = np.zeros((F, 2))
-    cand[fv.var_slot[var]] = fv.xy_m[var]
-    res = sup[:, None] * c_xy[:C]                 # (C, 2)
-    q2 = np.empty((n1, 2))
-    q2[:C] = -2.0 * res
-    q2[C:] = 2.0 * (WvC.T @ res) - diag_f[:, None] * cand
-    if first_kept:
-        q2[0] -= (2.0 * alpha) * np.asarray(prev_zmp_xy, dtype=float)
-    qs = (q2[:, 0].copy(), q2[:, 1].copy())
-
-    half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
-    coupled = _rotated(tl, support, fv.indices)
-    (lb, ub), (kr, kc, kv), (lk, uk) = _footstep_rows(params, fv, steps, t_k_s, swing_foot_xy)
-    Ck = np.zeros((2 * F, 2 * n1))
-    Ck[kr, kc] = kv
-
+    prev = np.zeros(2) if prev_zmp_xy is None else np.asarray(prev_zmp_xy, dtype=float)
     # stability constraint (22)/(24), with the gravity disturbance of (29)-(30)
-    phi, B, D = interval_matrices(lambda_1ps2[:C], d)
+    phi, B, D = interval_matrices(np.ascontiguousarray(lambda_1ps2[:C]), d)
     omega = math.sqrt(g / max(h_end_m, 1e-3))   # lambda_LIP = g / h^{k+C} (see NOTES)
     c_zmp, c_state, c_dist = stability_row(phi, B, D, omega)
     tw = tail_weights(omega, d, P - C)
-    tail_var = tw @ Wv[C:]
-    tail_c = tw @ c_xy[C:]                      # (2,)
-    A = np.zeros((2, 2 * n1))
-    A[0, :C] = c_zmp
-    A[0, C:n1] = -tail_var
-    A[1, n1:n1 + C] = c_zmp
-    A[1, n1 + C:] = -tail_var
-    b = tail_c - c_state @ np.array([x0, y0], dtype=float).T
+    Wv, c_xy, H1, q, a, b = _cost_and_stability(
+        C, F, tl.step - fv.indices[0], tl.slide, fv.var_slot, fv.xy_m, support, first_kept, prev,
+        params.alpha_xy, params.beta_xy, c_zmp, tw, c_state, np.asarray(x0, dtype=float),
+        np.asarray(y0, dtype=float))
     if tl.slope_rad.any():     # tangential gravity along +x on a ramp
         g_tan_x = -g * np.sin(tl.slope_rad)
         b[0] -= (tw @ g_tan_x[C:]) / omega**2 + c_dist @ g_tan_x[:C]
 
-    if not coupled:   # the paper's QP-x and QP-y
-        axes = []
-        for k in (0, 1):
-            sl = slice(k * n1, (k + 1) * n1)
-            rk = slice(k * F, (k + 1) * F)
-            rows_k = lay.axis_rows.copy()
-            rows_k[:C, C:] = -WvC
-            rows_k[C + F:] = Ck[rk, sl]
-            lo_k = np.empty(C + 2 * F)
-            hi_k = np.empty(C + 2 * F)
-            mid = c_xy[:C, k]
-            np.subtract(mid, half[k], out=lo_k[:C])
-            np.add(mid, half[k], out=hi_k[:C])
-            lo_k[:C][~support] = -INF
-            hi_k[:C][~support] = INF
-            lo_k[C:C + F], lo_k[C + F:] = lb[rk], lk[rk]
-            hi_k[C:C + F], hi_k[C + F:] = ub[rk], uk[rk]
-            axes.append(Problem(H=H1, g=qs[k], A=A[k:k + 1, sl], b=b[k:k + 1],
-                                C=rows_k, l=lo_k, u=hi_k))
-        return HorizontalProblem(None, tuple(axes), fv, False, omega, (phi[0], B[0], D[0]))
+    half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
+    (lb, ub), (kr, kc, kv), (lk, uk) = _footstep_rows(params, fv, steps, t_k_s, swing_foot_xy)
+    first = (phi[0], B[0], D[0])
+    if not _rotated(tl, support, fv.indices):   # the paper's QP-x and QP-y
+        rows, lo, hi = _axis_rows(C, F, Wv, c_xy, support, half[0], half[1], lb, ub,
+                                  np.array(kr, dtype=np.int64), np.array(kc, dtype=np.int64),
+                                  np.array(kv, dtype=float), lk, uk)
+        A = a.reshape(1, n1)
+        axes = tuple(Problem(H=H1, g=q[k], A=A, b=b[k:k + 1], C=rows[k], l=lo[k], u=hi[k])
+                     for k in (0, 1))
+        return HorizontalProblem(None, axes, fv, False, omega, first)
     # ZMP constraints (13) in the frame of the moving region: rows R(yaw)^T (p_z - p_mc)
-    M = lay.axis_rows[:C].copy()
+    WvC = Wv[:C]
+    M = np.zeros((C, n1))
+    M[np.arange(C), np.arange(C)] = 1.0
     M[:, C:] = -WvC
     Cb = np.zeros((2 * F, 2 * n1))
     Cb[np.arange(F), C + np.arange(F)] = 1.0
     Cb[F + np.arange(F), n1 + C + np.arange(F)] = 1.0
+    Ck = np.zeros((2 * F, 2 * n1))
+    Ck[kr, kc] = kv
     cz, sz = np.cos(tl.yaw_rad[:C]), np.sin(tl.yaw_rad[:C])
     Cz = np.block([[cz[:, None] * M, sz[:, None] * M], [-sz[:, None] * M, cz[:, None] * M]])
     shift = np.concatenate([cz * c_xy[:C, 0] + sz * c_xy[:C, 1], -sz * c_xy[:C, 0] + cz * c_xy[:C, 1]])
@@ -285,10 +307,13 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     H = np.zeros((2 * n1, 2 * n1))
     H[:n1, :n1] = H1
     H[n1:, n1:] = H1
-    problem = Problem(H=H, g=np.concatenate(qs), A=A, b=b, C=np.vstack([Cz, Cb, Ck]),
+    A = np.zeros((2, 2 * n1))
+    A[0, :n1] = a
+    A[1, n1:] = a
+    problem = Problem(H=H, g=q.reshape(-1), A=A, b=b, C=np.vstack([Cz, Cb, Ck]),
                       l=np.concatenate([np.where(active, shift - halves, -INF), lb, lk]),
                       u=np.concatenate([np.where(active, shift + halves, INF), ub, uk]))
-    return HorizontalProblem(problem, None, fv, True, omega, (phi[0], B[0], D[0]))
+    return HorizontalProblem(problem, None, fv, True, omega, first)
 
 
 def _liftoff_s(steps, j: int) -> float:
