@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..common.plan import Footstep, Plan
+from .jit import kernel
 
 SINGLE, DOUBLE, FLIGHT = 0, 1, 2
 PHASE_NAMES = ("single", "double", "flight")
@@ -128,37 +129,54 @@ def _arrays(window: tuple[Footstep, ...], t_end_s: float) -> _WindowArrays:
     return arrays
 
 
+@kernel
+def _sample(t_k_s, delta_s, n_samples, start, ss, inv_tr, transition_phase, z, dz, h, dh, yaw, dyaw,
+            slope):
+    """Per-sample step index, phase, slide and the blended z_mc, h, yaw; the slope in single support."""
+    n = n_samples + 1
+    t = np.empty(n)
+    j = np.empty(n, np.int64)
+    phase = np.empty(n, np.int64)
+    slide = np.zeros(n)
+    z_mc = np.empty(n)
+    h_ref = np.empty(n)
+    yaw_mc = np.empty(n)
+    slope_s = np.zeros(n)
+    jj = max(np.searchsorted(start, t_k_s + _EPS_S, side="right") - 1, 0)
+    last = start.shape[0] - 2
+    for i in range(n):
+        ti = t_k_s + delta_s * i
+        t[i] = ti
+        while jj + 1 < start.shape[0] and start[jj + 1] <= ti + _EPS_S:
+            jj += 1
+        ji = min(jj, last)
+        j[i] = ji
+        tau = ti - start[ji]
+        if tau < ss[ji] - _EPS_S:
+            phase[i] = SINGLE
+            slope_s[i] = slope[ji]
+            sl = 0.0
+        else:
+            phase[i] = transition_phase[ji]
+            sl = min(max((tau - ss[ji]) * inv_tr[ji], 0.0), 1.0)
+        slide[i] = sl
+        z_mc[i] = z[ji] + sl * dz[ji]
+        h_ref[i] = h[ji] + sl * dh[ji]
+        yaw_mc[i] = yaw[ji] + sl * dyaw[ji]
+    return t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s
+
+
 def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
     """Sample the plan at t_k + i delta for i = 0..n_samples."""
-    t = t_k_s + delta_s * np.arange(n_samples + 1)
-    t_end = float(t[-1])
+    t_end = t_k_s + delta_s * n_samples
     first, window = _window(plan, t_k_s, t_end)
     a = _arrays(window, t_end)
-    start, ss, tr = a.start, a.ss, a.tr
-
-    j = np.searchsorted(start, t + _EPS_S, side="right")
-    j -= 1
-    np.maximum(j, 0, out=j)
-    np.minimum(j, len(start) - 2, out=j)
-    tau = t - start[j]
-    ss_j = ss[j]
-    in_single = tau < ss_j - _EPS_S
-    slide = (tau - ss_j) * a.inv_tr[j]
-    np.maximum(slide, 0.0, out=slide)
-    np.minimum(slide, 1.0, out=slide)
-    slide[in_single] = 0.0
-    phase = a.transition_phase[j]
-    phase[in_single] = SINGLE
-    z_mc = a.z[j] + slide * a.dz[j]
-    h_ref = a.h[j] + slide * a.dh[j]
-    yaw_mc = a.yaw[j] + slide * a.dyaw[j]
-    slope_s = np.where(in_single, a.slope[j], 0.0)
-
-    j0 = j[0]
-    if in_single[0]:
-        left = start[j0] + ss[j0] - t_k_s
-    else:
-        left = start[j0] + ss[j0] + tr[j0] - t_k_s
+    t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s = _sample(
+        float(t_k_s), float(delta_s), int(n_samples), a.start, a.ss, a.inv_tr, a.transition_phase,
+        a.z, a.dz, a.h, a.dh, a.yaw, a.dyaw, a.slope)
+    j0 = int(j[0])
+    end = a.start[j0] + a.ss[j0] if phase[0] == SINGLE else a.start[j0] + a.ss[j0] + a.tr[j0]
+    left = end - t_k_s
     return Timeline(t_s=t, step=j, phase=phase, slide=slide, z_mc_m=z_mc, h_m=h_ref,
                     yaw_rad=yaw_mc, slope_rad=slope_s, time_left_s=float(max(left, 0.0)),
                     footsteps=a.steps, first_index=first)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .jit import kernel
 from .params import MpcParams
 from .qp import INF, Problem
 from .timeline import FLIGHT, Timeline
@@ -62,23 +63,54 @@ class VerticalModel:
         return self.params.gravity_mps2 * np.cos(tl.slope_rad[:C])
 
 
+@kernel
+def _qp_z_terms(AzT, AvT, Sz, Sv, n_delta, gz, z_ref, z0_m, zdot0_mps, alpha_z, beta_w, w_prev,
+                flight, slope_rad, w_min_level, w_per_sin):
+    """Gradient and bounds of QP-z in w = f_z / (m g)."""
+    z_err = z0_m + n_delta * zdot0_mps - Sz @ gz - z_ref
+    v_free = zdot0_mps - Sv @ gz
+    grad = 2.0 * (AzT @ z_err + alpha_z * (AvT @ v_free))
+    grad[0] -= 2.0 * beta_w * w_prev
+    C = grad.shape[0]
+    lo = np.empty(C)
+    hi = np.empty(C)
+    for i in range(C):
+        if flight[i]:           # (10)
+            lo[i] = hi[i] = 0.0
+        else:                   # (9) with the slope-raised minimum
+            lo[i] = w_min_level + w_per_sin * abs(np.sin(slope_rad[i]))
+            hi[i] = INF
+    return grad, lo, hi
+
+
 def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
                f_prev_N: float) -> Problem:
     p = model.params
     C, g, mg = p.C, p.gravity_mps2, p.mass_kg * p.gravity_mps2
-    gz = model.gravity_normal(tl)
     z_ref = tl.z_mc_m[1:C + 1] + tl.h_m[1:C + 1]                 # eq. (11)
-    z_err = z0_m + model.n_delta * zdot0_mps - model.Sz @ gz - z_ref
-    v_free = zdot0_mps - model.Sv @ gz
-    grad = 2.0 * (model.AzT @ z_err + p.alpha_z * (model.AvT @ v_free))
-    grad[0] -= 2.0 * model.beta_w * (f_prev_N / mg)
-    # bounds: (9) with the slope-raised minimum in support, (10) in flight
-    flight = tl.phase[:C] == FLIGHT
-    lo = (p.f_min_N + p.mass_kg * g * np.abs(np.sin(tl.slope_rad[:C])) / p.friction_coefficient) / mg
-    hi = np.full(C, INF)
-    lo[flight] = 0.0
-    hi[flight] = 0.0
+    grad, lo, hi = _qp_z_terms(model.AzT, model.AvT, model.Sz, model.Sv, model.n_delta,
+                               model.gravity_normal(tl), z_ref, float(z0_m), float(zdot0_mps),
+                               p.alpha_z, model.beta_w, f_prev_N / mg, tl.phase[:C] == FLIGHT,
+                               tl.slope_rad[:C], p.f_min_N / mg,
+                               p.mass_kg * g / p.friction_coefficient / mg)
     return Problem(H=model.H, g=grad, A=model.no_rows, b=model.no_rhs, C=model.eye, l=lo, u=hi)
+
+
+@kernel
+def _prediction(Sz, Sv, n_delta, gz, z_mc, flight, z0_m, zdot0_mps, w, g):
+    """Heights and velocities z^k .. z^{k+C} under the inputs w, and lambda of (6), (12)."""
+    C = w.shape[0]
+    a = g * w - gz
+    z = np.empty(C + 1)
+    v = np.empty(C + 1)
+    z[0], v[0] = z0_m, zdot0_mps
+    z[1:] = z0_m + n_delta * zdot0_mps + Sz @ a
+    v[1:] = zdot0_mps + Sv @ a
+    lam = np.zeros(C)
+    for i in range(C):
+        if not flight[i]:
+            lam[i] = g * w[i] / max(z[i] - z_mc[i], 1e-3)
+    return z, v, lam
 
 
 def vertical_prediction(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
@@ -86,12 +118,7 @@ def vertical_prediction(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_m
     """Predicted heights, velocities and lambda from the QP-z solution w."""
     p = model.params
     C, g = p.C, p.gravity_mps2
-    a = g * w - model.gravity_normal(tl)
-    z = np.empty(C + 1)
-    v = np.empty(C + 1)
-    z[0], v[0] = z0_m, zdot0_mps
-    z[1:] = z0_m + model.n_delta * zdot0_mps + model.Sz @ a
-    v[1:] = zdot0_mps + model.Sv @ a
-    height = np.maximum(z[:C] - tl.z_mc_m[:C], 1e-3)
-    lam = np.where(tl.phase[:C] == FLIGHT, 0.0, g * w / height)    # eq. (6), (12)
+    z, v, lam = _prediction(model.Sz, model.Sv, model.n_delta, model.gravity_normal(tl),
+                            tl.z_mc_m[:C], tl.phase[:C] == FLIGHT, float(z0_m), float(zdot0_mps),
+                            np.ascontiguousarray(w, dtype=float), g)
     return VerticalPrediction(f_z_N=w * p.mass_kg * g, z_m=z, zdot_mps=v, lambda_1ps2=lam)
