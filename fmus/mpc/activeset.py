@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from .jit import kernel
-from .qp import Problem, Solution
+from .qp import INF, Problem, Solution
 
 SOLVED, FAILED, MAX_ITER = 0, 1, 2
 _STATUS = ("ACTIVESET_SOLVED", "ACTIVESET_FAILED", "ACTIVESET_MAX_ITER")
@@ -128,6 +128,26 @@ def _solve(L, g, A, b, Cm, l, u, at_lo, at_hi, max_iter, tol, eq_tol):
                 at_lo[i] = low[i]
                 at_hi[i] = not low[i]
     return x0, MAX_ITER, at_lo & ~pinned, at_hi
+
+
+@kernel
+def shifted_working_set(prev_lo, prev_hi, l, u, zmp_rows, second_axis_rows):
+    """Last tick's working rows as this tick's guess: the ZMP rows (the first zmp_rows, and for
+    the coupled problem also the next zmp_rows of the second axis) move one sample earlier, the
+    last one repeated; the other rows stay. Rows without a finite bound are left out."""
+    m = prev_lo.shape[0]
+    lo = prev_lo.copy()
+    hi = prev_hi.copy()
+    blocks = 2 if second_axis_rows else 1
+    for blk in range(blocks):
+        off = blk * zmp_rows
+        for i in range(zmp_rows - 1):
+            lo[off + i] = prev_lo[off + i + 1]
+            hi[off + i] = prev_hi[off + i + 1]
+    for i in range(m):
+        lo[i] = lo[i] and l[i] > -INF / 2
+        hi[i] = hi[i] and u[i] < INF / 2
+    return lo, hi
 
 
 def factor_hessian(H: np.ndarray) -> np.ndarray | None:

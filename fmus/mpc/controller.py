@@ -1,17 +1,18 @@
 """IS-MPC tick: QP-z, then QP-xy with lambda from QP-z, then the first inputs (paper section 5)."""
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..common.plan import Plan
-from .activeset import factor_hessian, solve_active_set
+from .activeset import factor_hessian, shifted_working_set, solve_active_set
 from .boxqp import solve_box_qp
 from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
-from .qp import INF, make_backend
+from .qp import make_backend
 from .timeline import FLIGHT, PHASE_NAMES, sample_plan
 from .vertical import VerticalModel, build_qp_z, vertical_prediction
 
@@ -117,33 +118,39 @@ class IsMpc:
 
         # first inputs and the exact one-interval prediction
         n1 = C + p.max_footsteps
-        zx, zy = x_sol[0], x_sol[n1]
+        zx, zy = float(x_sol[0]), float(x_sol[n1])
         support0 = tl.phase[0] != FLIGHT
-        lam0 = vpred.lambda_1ps2[0]
-        phi0, b0, d0 = hp.first_interval
-        g_tan = np.array([-g * np.sin(tl.slope_rad[0]), 0.0])
-        nxt_xy = np.empty(2)
-        nxt_v = np.empty(2)
-        for k, (x, v, zmp) in enumerate(((pos[0], vel[0], zx), (pos[1], vel[1], zy))):
-            s = phi0 @ np.array([x, v]) + b0 * zmp + d0 * g_tan[k]
-            nxt_xy[k], nxt_v[k] = s
-        acc_xy = lam0 * (pos[:2] - np.array([zx, zy])) + g_tan
-        a_z = g * w[0] - self.vmodel.gravity_normal(tl)[0]
+        lam0 = float(vpred.lambda_1ps2[0])
+        (p00, p01), (p10, p11) = hp.first_interval[0].tolist()
+        b0, b1 = hp.first_interval[1].tolist()
+        d0, d1 = hp.first_interval[2].tolist()
+        slope0 = float(tl.slope_rad[0])
+        g_tan_x = -g * math.sin(slope0)
+        x, vx, y, vy = float(pos[0]), float(vel[0]), float(pos[1]), float(vel[1])
+        com_next = np.array([p00 * x + p01 * vx + b0 * zx + d0 * g_tan_x,
+                             p00 * y + p01 * vy + b0 * zy, vpred.z_m[1]])
+        vel_next = np.array([p10 * x + p11 * vx + b1 * zx + d1 * g_tan_x,
+                             p10 * y + p11 * vy + b1 * zy, vpred.zdot_mps[1]])
+        a_z = g * float(w[0]) - (g if slope0 == 0.0 else g * math.cos(slope0))
+        acc = np.array([lam0 * (x - zx) + g_tan_x, lam0 * (y - zy), a_z])
 
         fv = hp.fvars
         steps = tl.footsteps
-        fxy = fv.xy_m.copy()
-        used = fv.var_slot >= 0
-        fxy[used, 0] = x_sol[C + fv.var_slot[used]]
-        fxy[used, 1] = x_sol[n1 + C + fv.var_slot[used]]
-        for n_j in np.nonzero(used)[0]:
-            st.adapted_xy[steps[fv.indices[n_j]].start_s] = (float(fxy[n_j, 0]), float(fxy[n_j, 1]))
+        feet = np.empty((len(fv.indices), 4))
+        feet[:, :2] = fv.xy_m
+        for n_j, (j, slot) in enumerate(zip(fv.indices.tolist(), fv.var_slot.tolist())):
+            f = steps[j]
+            feet[n_j, 2], feet[n_j, 3] = f.z_m, f.yaw_rad
+            if slot >= 0:
+                fx, fy = float(x_sol[C + slot]), float(x_sol[n1 + C + slot])
+                feet[n_j, 0], feet[n_j, 1] = fx, fy
+                st.adapted_xy[f.start_s] = (fx, fy)
         if len(st.adapted_xy) > 64:   # forget footsteps long behind
             for key in [k for k in st.adapted_xy if k < t_s - 10.0]:
                 del st.adapted_xy[key]
-        feet = np.column_stack([fxy, [steps[j].z_m for j in fv.indices],
-                                [steps[j].yaw_rad for j in fv.indices]])
-        zmp_pred = np.column_stack([x_sol[:C], x_sol[n1:n1 + C]])
+        zmp_pred = np.empty((C, 2))
+        zmp_pred[:, 0] = x_sol[:C]
+        zmp_pred[:, 1] = x_sol[n1:n1 + C]
         zmp_pred[tl.phase[:C] == FLIGHT] = np.nan
 
         st.f_prev_N = float(w[0] * m * g)
@@ -157,11 +164,9 @@ class IsMpc:
         st.tick_ms.append(tick_ms)
         return MpcOutput(
             t_s=t_s,
-            com_position_m=np.array([nxt_xy[0], nxt_xy[1], vpred.z_m[1]]),
-            com_velocity_mps=np.array([nxt_v[0], nxt_v[1], vpred.zdot_mps[1]]),
-            com_acceleration_mps2=np.array([acc_xy[0], acc_xy[1], a_z]),
+            com_position_m=com_next, com_velocity_mps=vel_next, com_acceleration_mps2=acc,
             zmp_m=np.array([zx, zy, tl.z_mc_m[0]]) if support0 else np.full(3, np.nan),
-            f_z_N=float(w[0] * m * g), lambda_1ps2=float(lam0),
+            f_z_N=float(w[0] * m * g), lambda_1ps2=lam0,
             com_height_ref_m=float(tl.z_mc_m[1] + tl.h_m[1]),
             footsteps_m=feet, footstep_indices=fv.indices + tl.first_index,
             next_footstep_index=fv.next_index + tl.first_index,
@@ -174,16 +179,10 @@ class IsMpc:
     def _solve_exact(self, name: str, prob, factor):
         """The active-set solution from last tick's working rows, shifted by one ZMP sample."""
         guess = self.state.xy_working.get(name)
-        finite_lo, finite_hi = prob.l > -INF / 2, prob.u < INF / 2
+        guess_lo = guess_hi = None
         if guess is not None and guess[0].shape[0] == prob.C.shape[0]:
-            zmp_rows = self.params.C
-            lo, hi = (np.concatenate([w[1:zmp_rows], w[zmp_rows - 1:]]) for w in guess)
-            if name == "xy":   # the rotated rows of the second axis follow the first C
-                lo, hi = (np.concatenate([w[:zmp_rows], w[zmp_rows + 1:2 * zmp_rows], w[2 * zmp_rows - 1:]])
-                          for w in (lo, hi))
-            guess_lo, guess_hi = lo & finite_lo, hi & finite_hi
-        else:
-            guess_lo = guess_hi = None
+            guess_lo, guess_hi = shifted_working_set(guess[0], guess[1], prob.l, prob.u,
+                                                     self.params.C, name == "xy")
         sol, at_lo, at_hi = solve_active_set(prob, factor, guess_lo, guess_hi)
         if sol.found:
             self.state.xy_working[name] = (at_lo, at_hi)

@@ -133,7 +133,9 @@ def _footstep_rows(params: MpcParams, fv: FootstepVars, steps, t_k_s: float,
                 const = ax * px + ay * py
             lk[r] = center - hw + const
             uk[r] = center + hw + const
-    return (np.array(lb), np.array(ub)), (r_idx, c_idx, vals), (np.array(lk), np.array(uk))
+    return ((np.array(lb), np.array(ub)),
+            (np.array(r_idx, dtype=np.int64), np.array(c_idx, dtype=np.int64), np.array(vals, dtype=float)),
+            (np.array(lk), np.array(uk)))
 
 
 @kernel
@@ -246,6 +248,30 @@ def _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, 
     return rows, lo, hi
 
 
+@kernel
+def _qp_xy(C, F, delta_s, lambda_1ps2, omega, col, slide, var_slot, xy, support, first_kept,
+           prev_zmp, alpha, beta, x0, y0, g_tan_x, half_x, half_y, lb, ub, kr, kc, kv, lk, uk,
+           with_axis_rows):
+    """Every array of QP-xy that does not depend on the orientations (see _cost_and_stability
+    and _axis_rows), the stability row with the gravity disturbance of (29)-(30) (g_tan_x: the
+    tangential gravity per sample, along +x), and the first interval's (Phi, B, D)."""
+    phi, B, D = interval_matrices(lambda_1ps2, delta_s)
+    c_zmp, c_state, c_dist = stability_row(phi, B, D, omega)
+    tw = tail_weights(omega, delta_s, col.shape[0] - 1 - C)
+    Wv, c_xy, H1, q, a, b = _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept,
+                                                prev_zmp, alpha, beta, c_zmp, tw, c_state, x0, y0)
+    if np.any(g_tan_x != 0.0):
+        dist = 0.0
+        for i in range(tw.shape[0]):
+            dist += tw[i] * g_tan_x[C + i]
+        b[0] -= dist / omega**2 + c_dist @ g_tan_x[:C]
+    if with_axis_rows:
+        rows, lo, hi = _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, uk)
+    else:
+        rows, lo, hi = np.zeros((2, 0, C + F)), np.zeros((2, 0)), np.zeros((2, 0))
+    return Wv, c_xy, H1, q, a, b, rows, lo, hi, phi[0], B[0], D[0]
+
+
 def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_m: float,
                 x0: np.ndarray, y0: np.ndarray, t_k_s: float,
                 prev_zmp_xy: np.ndarray | None = None,
@@ -256,7 +282,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     Variable layout: [x_z (C), x_f (F), y_z (C), y_f (F)]: the cost never couples the axes,
     only rotated constraint rows do.
     """
-    C, P, F, d = params.C, params.P, params.max_footsteps, params.delta_s
+    C, F, d = params.C, params.max_footsteps, params.delta_s
     g = params.gravity_mps2
     fv = footstep_vars(tl, t_k_s, F, landed_xy)
     steps = tl.footsteps
@@ -265,26 +291,18 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     support = tl.phase[:C] != FLIGHT
     first_kept = prev_zmp_xy is not None and bool(support[0])
     prev = np.zeros(2) if prev_zmp_xy is None else np.asarray(prev_zmp_xy, dtype=float)
-    # stability constraint (22)/(24), with the gravity disturbance of (29)-(30)
-    phi, B, D = interval_matrices(np.ascontiguousarray(lambda_1ps2[:C]), d)
     omega = math.sqrt(g / max(h_end_m, 1e-3))   # lambda_LIP = g / h^{k+C} (see NOTES)
-    c_zmp, c_state, c_dist = stability_row(phi, B, D, omega)
-    tw = tail_weights(omega, d, P - C)
-    Wv, c_xy, H1, q, a, b = _cost_and_stability(
-        C, F, tl.step - fv.indices[0], tl.slide, fv.var_slot, fv.xy_m, support, first_kept, prev,
-        params.alpha_xy, params.beta_xy, c_zmp, tw, c_state, np.asarray(x0, dtype=float),
-        np.asarray(y0, dtype=float))
-    if tl.slope_rad.any():     # tangential gravity along +x on a ramp
-        g_tan_x = -g * np.sin(tl.slope_rad)
-        b[0] -= (tw @ g_tan_x[C:]) / omega**2 + c_dist @ g_tan_x[:C]
-
+    g_tan_x = -g * np.sin(tl.slope_rad)         # tangential gravity along +x on a ramp
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
     (lb, ub), (kr, kc, kv), (lk, uk) = _footstep_rows(params, fv, steps, t_k_s, swing_foot_xy)
-    first = (phi[0], B[0], D[0])
-    if not _rotated(tl, support, fv.indices):   # the paper's QP-x and QP-y
-        rows, lo, hi = _axis_rows(C, F, Wv, c_xy, support, half[0], half[1], lb, ub,
-                                  np.array(kr, dtype=np.int64), np.array(kc, dtype=np.int64),
-                                  np.array(kv, dtype=float), lk, uk)
+    coupled = _rotated(tl, support, fv.indices)
+    Wv, c_xy, H1, q, a, b, rows, lo, hi, phi0, B0, D0 = _qp_xy(
+        C, F, d, np.ascontiguousarray(lambda_1ps2[:C], dtype=float), omega, tl.step - fv.indices[0],
+        tl.slide, fv.var_slot, fv.xy_m, support, first_kept, prev, params.alpha_xy, params.beta_xy,
+        np.asarray(x0, dtype=float), np.asarray(y0, dtype=float), g_tan_x, half[0], half[1],
+        lb, ub, kr, kc, kv, lk, uk, not coupled)
+    first = (phi0, B0, D0)
+    if not coupled:   # the paper's QP-x and QP-y
         A = a.reshape(1, n1)
         axes = tuple(Problem(H=H1, g=q[k], A=A, b=b[k:k + 1], C=rows[k], l=lo[k], u=hi[k])
                      for k in (0, 1))
