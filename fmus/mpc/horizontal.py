@@ -15,48 +15,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .dynamics import interval_matrices, stability_row, tail_weights
+from .footsteps import FootstepVars, footstep_terms
 from .jit import kernel
 from .params import MpcParams
 from .qp import INF, Problem
-from .timeline import FLIGHT, Timeline, touchdown_s
-
-_EPS_S = 1e-9
-
-
-@dataclass(frozen=True)
-class FootstepVars:
-    """Which plan footsteps the QP may move, and their fixed or candidate positions."""
-
-    indices: np.ndarray       # plan footstep indices covered by the timeline (J)
-    var_slot: np.ndarray      # for each index in J: slot 0..F-1, or -1 when fixed
-    xy_m: np.ndarray          # (len(J), 2) plan positions (candidates for variable ones)
-    next_index: int           # first footstep that has not touched the ground
-
-
-def footstep_vars(tl: Timeline, t_k_s: float, max_footsteps: int,
-                  landed_xy: dict[float, tuple[float, float]] | None = None) -> FootstepVars:
-    """landed_xy: adapted positions of footsteps already on the ground, keyed by their start_s;
-    they replace the plan's candidates (the feet are where they landed, not where planned)."""
-    steps = tl.footsteps
-    j_lo, j_hi = int(tl.step[0]), int(tl.step[-1]) + 1
-    idx = np.arange(j_lo, j_hi + 1)
-    slot = -np.ones(len(idx), dtype=int)
-    nxt = j_lo + 1
-    if nxt < len(steps) and touchdown_s(steps, nxt) <= t_k_s + _EPS_S:
-        nxt += 1
-    count = 0
-    for n, j in enumerate(idx):
-        fixed = j < nxt or steps[j].side == "both" or j == len(steps) - 1
-        if not fixed and count < max_footsteps:
-            slot[n] = count
-            count += 1
-    xy = np.array([[steps[j].x_m, steps[j].y_m] for j in idx])
-    if landed_xy:
-        for n, j in enumerate(idx):
-            if slot[n] < 0 and steps[j].start_s in landed_xy:
-                xy[n] = landed_xy[steps[j].start_s]
-    return FootstepVars(indices=idx, var_slot=slot, xy_m=xy, next_index=nxt)
-
+from .timeline import FLIGHT, Timeline
 
 @dataclass(frozen=True)
 class HorizontalProblem:
@@ -70,72 +33,11 @@ class HorizontalProblem:
 
 def _rotated(tl: Timeline, support: np.ndarray, footstep_indices: np.ndarray) -> bool:
     """True when some region of the problem is rotated off the world axes (x and y couple)."""
-    if not any(f.yaw_rad for f in tl.footsteps):
+    plan_yaw = tl.window.yaw_plan
+    if not plan_yaw.any():
         return False     # every orientation of the window (and so every sample's) is exactly zero
-    yaws = np.concatenate([tl.yaw_rad[:len(support)][support],
-                           [tl.footsteps[j].yaw_rad for j in footstep_indices]])
+    yaws = np.concatenate([tl.yaw_rad[:len(support)][support], plan_yaw[footstep_indices]])
     return bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
-
-
-def _footstep_rows(params: MpcParams, fv: FootstepVars, steps, t_k_s: float,
-                   swing_foot_xy: np.ndarray | None) -> tuple:
-    """Ground patch (14) and swing foot (16) as world-frame bounds on the footsteps, and the
-    kinematic constraints (15) in the frame of the previous footstep.
-
-    Returns (lb, ub) of the 2F footstep coordinates [x_f, y_f], and the 2F kinematic rows as
-    (row, column, value) entries over the 2 (C + F) variables with their bounds (lk, uk)."""
-    C, F, d = params.C, params.max_footsteps, params.delta_s
-    n1 = C + F
-    lb, ub = [-INF] * (2 * F), [INF] * (2 * F)
-    lk, uk = [-INF] * (2 * F), [INF] * (2 * F)
-    r_idx, c_idx, vals = [], [], []
-    slots = fv.var_slot.tolist()
-    xy = fv.xy_m.tolist()
-    for n_j, j in enumerate(fv.indices.tolist()):
-        s = slots[n_j]
-        if s < 0:
-            continue
-        f = steps[j]
-        lo_x, lo_y, hi_x, hi_y = -INF, -INF, INF, INF
-        if f.region is not None:
-            lo_x, lo_y = f.region.x_min_m, f.region.y_min_m
-            hi_x, hi_y = f.region.x_max_m, f.region.y_max_m
-        if j == fv.next_index and swing_foot_xy is not None:
-            if t_k_s >= _liftoff_s(steps, j) - _EPS_S:
-                reach = max(touchdown_s(steps, j) - t_k_s, d) * params.swing_speed_max_mps
-                sx, sy = float(swing_foot_xy[0]), float(swing_foot_xy[1])
-                lo_x, lo_y = max(lo_x, sx - reach), max(lo_y, sy - reach)
-                hi_x, hi_y = min(hi_x, sx + reach), min(hi_y, sy + reach)
-        if not params.footstep_adaptation:
-            lo_x = hi_x = f.x_m
-            lo_y = hi_y = f.y_m
-        # an empty intersection keeps the patch side
-        lb[s], lb[F + s], ub[s], ub[F + s] = lo_x, lo_y, max(hi_x, lo_x), max(hi_y, lo_y)
-        prev = steps[j - 1]
-        if prev.side == "both" or f.side == "both":
-            continue
-        scale = 1.0 - params.kin_sigma * min(abs(f.z_m - prev.z_m) / params.kin_max_step_height_m, 1.0)
-        hx, hy = scale * params.kin_box_x_m / 2, scale * params.kin_box_y_m / 2
-        lat = params.lateral_displacement_m * (1.0 if f.side == "left" else -1.0)
-        c, sn = math.cos(prev.yaw_rad), math.sin(prev.yaw_rad)
-        s_prev = slots[n_j - 1]
-        for r, ax, ay, center, hw in ((s, c, sn, 0.0, hx), (F + s, -sn, c, lat, hy)):
-            r_idx += (r, r)
-            c_idx += (C + s, n1 + C + s)
-            vals += (ax, ay)
-            const = 0.0
-            if s_prev >= 0:
-                r_idx += (r, r)
-                c_idx += (C + s_prev, n1 + C + s_prev)
-                vals += (-ax, -ay)
-            else:
-                px, py = xy[n_j - 1]
-                const = ax * px + ay * py
-            lk[r] = center - hw + const
-            uk[r] = center + hw + const
-    return ((np.array(lb), np.array(ub)),
-            (np.array(r_idx, dtype=np.int64), np.array(c_idx, dtype=np.int64), np.array(vals, dtype=float)),
-            (np.array(lk), np.array(uk)))
 
 
 @kernel
@@ -284,8 +186,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     """
     C, F, d = params.C, params.max_footsteps, params.delta_s
     g = params.gravity_mps2
-    fv = footstep_vars(tl, t_k_s, F, landed_xy)
-    steps = tl.footsteps
+    fv, fr = footstep_terms(params, tl, t_k_s, swing_foot_xy, landed_xy)
     n1 = C + F
 
     support = tl.phase[:C] != FLIGHT
@@ -294,7 +195,7 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     omega = math.sqrt(g / max(h_end_m, 1e-3))   # lambda_LIP = g / h^{k+C} (see NOTES)
     g_tan_x = -g * np.sin(tl.slope_rad)         # tangential gravity along +x on a ramp
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
-    (lb, ub), (kr, kc, kv), (lk, uk) = _footstep_rows(params, fv, steps, t_k_s, swing_foot_xy)
+    lb, ub, kr, kc, kv, lk, uk = fr.lb, fr.ub, fr.rows, fr.cols, fr.vals, fr.lk, fr.uk
     coupled = _rotated(tl, support, fv.indices)
     Wv, c_xy, H1, q, a, b, rows, lo, hi, phi0, B0, D0 = _qp_xy(
         C, F, d, np.ascontiguousarray(lambda_1ps2[:C], dtype=float), omega, tl.step - fv.indices[0],
@@ -332,13 +233,6 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
                       l=np.concatenate([np.where(active, shift - halves, -INF), lb, lk]),
                       u=np.concatenate([np.where(active, shift + halves, INF), ub, uk]))
     return HorizontalProblem(problem, None, fv, True, omega, first)
-
-
-def _liftoff_s(steps, j: int) -> float:
-    """Time at which the foot that lands as footstep j leaves the ground."""
-    if j >= 2 and steps[j - 2].side != "both" and steps[j - 2].mode == "run":
-        return steps[j - 2].start_s + steps[j - 2].single_support_s
-    return steps[j - 1].start_s
 
 
 def relax_stability(p: Problem, weight: float = 1e4) -> Problem:

@@ -18,6 +18,8 @@ from ..common.plan import Footstep, Plan
 from .jit import kernel
 
 SINGLE, DOUBLE, FLIGHT = 0, 1, 2
+SIDE_LEFT, SIDE_RIGHT, SIDE_BOTH = 1, -1, 0
+_SIDE_CODE = {"left": SIDE_LEFT, "right": SIDE_RIGHT, "both": SIDE_BOTH}
 PHASE_NAMES = ("single", "double", "flight")
 _EPS_S = 1e-9
 
@@ -37,18 +39,11 @@ class Timeline:
     time_left_s: float         # time left in the current phase at t_k
     footsteps: tuple[Footstep, ...]   # plan footsteps of the window, padded so that step j + 1 exists
     first_index: int                  # index in the plan of footsteps[0]
+    window: WindowArrays              # the footsteps' values as arrays
 
     @property
     def support(self) -> np.ndarray:
         return self.phase != FLIGHT
-
-
-def touchdown_s(footsteps: tuple[Footstep, ...], j: int) -> float:
-    """Time at which footstep j touches the ground (j >= 1)."""
-    prev = footsteps[j - 1]
-    if prev.mode == "walk":
-        return prev.start_s + prev.single_support_s
-    return footsteps[j].start_s
 
 
 def _padded(footsteps: tuple[Footstep, ...], t_end_s: float) -> tuple[Footstep, ...]:
@@ -77,10 +72,16 @@ def _window(plan: Plan, t0_s: float, t1_s: float) -> tuple[int, tuple[Footstep, 
 
 
 @dataclass(frozen=True)
-class _WindowArrays:
+class WindowArrays:
     """Per-footstep arrays of a (padded) window: they change only when the window does."""
 
     steps: tuple[Footstep, ...]
+    x: np.ndarray
+    y: np.ndarray
+    yaw_plan: np.ndarray          # the plan's orientations (yaw below is unwrapped)
+    side: np.ndarray              # SIDE_LEFT, SIDE_RIGHT or SIDE_BOTH
+    run: np.ndarray               # the step from j to j + 1 runs
+    region: np.ndarray            # (J, 4) ground patch x_min, x_max, y_min, y_max (infinite: none)
     start: np.ndarray
     ss: np.ndarray
     tr: np.ndarray
@@ -95,15 +96,21 @@ class _WindowArrays:
     dyaw: np.ndarray
 
 
-def _window_arrays(steps: tuple[Footstep, ...]) -> _WindowArrays:
-    yaw = np.array([f.yaw_rad for f in steps])
+def _window_arrays(steps: tuple[Footstep, ...]) -> WindowArrays:
+    yaw_plan = np.array([f.yaw_rad for f in steps])
+    yaw = yaw_plan
     if np.any(np.abs(np.diff(yaw)) > np.pi):
         yaw = np.unwrap(yaw)
     tr = np.array([f.transition_s for f in steps])
     run = np.array([f.mode == "run" for f in steps])
     z, h = np.array([f.z_m for f in steps]), np.array([f.com_height_m for f in steps])
-    return _WindowArrays(
-        steps=steps, start=np.array([f.start_s for f in steps]),
+    region = np.array([(-np.inf, np.inf, -np.inf, np.inf) if f.region is None else
+                       (f.region.x_min_m, f.region.x_max_m, f.region.y_min_m, f.region.y_max_m)
+                       for f in steps])
+    return WindowArrays(
+        steps=steps, x=np.array([f.x_m for f in steps]), y=np.array([f.y_m for f in steps]),
+        yaw_plan=yaw_plan, side=np.array([_SIDE_CODE[f.side] for f in steps], dtype=np.int64),
+        run=run, region=region, start=np.array([f.start_s for f in steps]),
         ss=np.array([f.single_support_s for f in steps]), tr=tr, z=z, h=h,
         yaw=yaw, slope=np.array([f.slope_rad for f in steps]),
         inv_tr=1.0 / np.maximum(tr, _EPS_S), transition_phase=np.where(run, FLIGHT, DOUBLE),
@@ -115,10 +122,10 @@ def _to_next(v: np.ndarray) -> np.ndarray:
     return np.append(np.diff(v), 0.0)
 
 
-_arrays_of: dict[tuple[Footstep, ...], _WindowArrays] = {}   # by window content (small, bounded)
+_arrays_of: dict[tuple[Footstep, ...], WindowArrays] = {}   # by window content (small, bounded)
 
 
-def _arrays(window: tuple[Footstep, ...], t_end_s: float) -> _WindowArrays:
+def _arrays(window: tuple[Footstep, ...], t_end_s: float) -> WindowArrays:
     if window[-1].end_s <= t_end_s + _EPS_S:     # padded to the horizon end: not kept
         return _window_arrays(_padded(window, t_end_s))
     arrays = _arrays_of.get(window)
@@ -179,4 +186,4 @@ def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Tim
     left = end - t_k_s
     return Timeline(t_s=t, step=j, phase=phase, slide=slide, z_mc_m=z_mc, h_m=h_ref,
                     yaw_rad=yaw_mc, slope_rad=slope_s, time_left_s=float(max(left, 0.0)),
-                    footsteps=a.steps, first_index=first)
+                    footsteps=a.steps, first_index=first, window=a)
