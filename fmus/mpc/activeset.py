@@ -26,19 +26,33 @@ _STATUS = ("ACTIVESET_SOLVED", "ACTIVESET_FAILED", "ACTIVESET_MAX_ITER")
 
 @kernel
 def cholesky(H):
-    """(L, ok): lower Cholesky factor of H (LAPACK), ok False when H is not positive definite."""
+    """(L, ok): lower Cholesky factor of H, ok False when H is not positive definite.
+
+    Envelope (profile) Cholesky: L is zero left of each row's first non-zero of H, so only the
+    envelope is computed. QP-xy's Hessian is tridiagonal in the ZMP samples with F dense
+    footstep rows: its factor costs O(C F^2) instead of O(n^3)."""
     n = H.shape[0]
-    if n == 1:
-        L = np.empty((1, 1))
-        L[0, 0] = np.sqrt(H[0, 0]) if H[0, 0] > 1e-14 else 0.0
-        return L, H[0, 0] > 1e-14
+    L = np.zeros((n, n))
+    first = np.empty(n, np.int64)
     for i in range(n):
-        if not H[i, i] > 0.0:
-            return np.zeros((n, n)), False
-    try:
-        L = np.linalg.cholesky(H)
-    except Exception:
-        return np.zeros((n, n)), False
+        f = i
+        for j in range(i):
+            if H[i, j] != 0.0:
+                f = j
+                break
+        first[i] = f
+    for i in range(n):
+        fi = first[i]
+        for j in range(fi, i + 1):
+            s = H[i, j]
+            for k in range(max(fi, first[j]), j):
+                s -= L[i, k] * L[j, k]
+            if j < i:
+                L[i, j] = s / L[j, j]
+            elif s > 1e-14:
+                L[i, i] = np.sqrt(s)
+            else:
+                return L, False
     return L, True
 
 

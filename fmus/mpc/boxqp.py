@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from .activeset import cho_solve, cholesky
+from .activeset import cho_solve
 from .jit import kernel
 from .qp import Problem, Solution
 
@@ -39,10 +39,8 @@ def _solve(H, g, l, u, at_lo, max_iter, tol):
             for a in range(free.shape[0]):
                 for c in range(free.shape[0]):
                     Hff[a, c] = H[free[a], free[c]]
-            L, ok = cholesky(Hff)
-            if not ok:
-                break
-            x[free] = cho_solve(L, rhs[free])
+            # a principal block of a positive definite Hessian: LAPACK (LinAlgError if not)
+            x[free] = cho_solve(np.linalg.cholesky(Hff), rhs[free])
         grad = H @ x + g
         done = True
         for i in range(n):
@@ -72,8 +70,11 @@ def solve_box_qp(p: Problem, active_lo: np.ndarray | None = None, max_iter: int 
     n = p.H.shape[0]
     guess = np.zeros(n, bool) if active_lo is None else np.asarray(active_lo, dtype=bool)
     c = np.ascontiguousarray
-    x, ok, at_lo = _solve(c(p.H, dtype=float), c(p.g, dtype=float), c(p.l, dtype=float),
-                          c(p.u, dtype=float), guess, max_iter, tol)
+    try:
+        x, ok, at_lo = _solve(c(p.H, dtype=float), c(p.g, dtype=float), c(p.l, dtype=float),
+                              c(p.u, dtype=float), guess, max_iter, tol)
+    except np.linalg.LinAlgError:     # not positive definite on a free set: the caller falls back
+        ok, at_lo = False, guess
     ms = (time.perf_counter() - t0) * 1e3
     if ok:
         return Solution(x, True, "BOXQP_SOLVED", ms), at_lo
