@@ -19,13 +19,33 @@ from .qp import Problem, Solution
 
 
 @kernel
-def _solve(H, g, l, u, at_lo, max_iter, tol):
-    """The pivoting loop. Returns (x, solved, at_lo)."""
+def _free_hessian(H, free):
+    n_f = free.shape[0]
+    Hff = np.empty((n_f, n_f))
+    for a in range(n_f):
+        for c in range(n_f):
+            Hff[a, c] = H[free[a], free[c]]
+    return Hff
+
+
+@kernel
+def free_factor(H, free_mask):
+    """Lower Cholesky factor of H on the variables of free_mask (LAPACK; LinAlgError if H
+    restricted to them is not positive definite, which a positive definite H never is)."""
+    return np.linalg.cholesky(_free_hessian(H, np.nonzero(free_mask)[0]))
+
+
+@kernel
+def _solve(H, g, l, u, at_lo, factor, max_iter, tol):
+    """The pivoting loop; factor: the Cholesky factor of H on the free set of the guess at_lo.
+    Returns (x, solved, at_lo, factor of the final free set, whether that factor is new)."""
     n = H.shape[0]
     pinned = l >= u
     at_lo = at_lo & ~pinned
     at_hi = np.zeros(n, np.bool_)
-    for _ in range(max_iter):
+    L = factor
+    new = False
+    for it in range(max_iter):
         x = np.zeros(n)
         for i in range(n):
             if pinned[i] or at_lo[i]:
@@ -35,12 +55,10 @@ def _solve(H, g, l, u, at_lo, max_iter, tol):
         free = np.nonzero(~(pinned | at_lo | at_hi))[0]
         if free.shape[0]:
             rhs = -(g + H @ x)             # x is zero on the free variables here
-            Hff = np.empty((free.shape[0], free.shape[0]))
-            for a in range(free.shape[0]):
-                for c in range(free.shape[0]):
-                    Hff[a, c] = H[free[a], free[c]]
-            # a principal block of a positive definite Hessian: LAPACK (LinAlgError if not)
-            x[free] = cho_solve(np.linalg.cholesky(Hff), rhs[free])
+            if it > 0:   # the free set moved: a principal block of a positive definite Hessian
+                L = np.linalg.cholesky(_free_hessian(H, free))
+                new = True
+            x[free] = cho_solve(L, rhs[free])
         grad = H @ x + g
         done = True
         for i in range(n):
@@ -58,8 +76,30 @@ def _solve(H, g, l, u, at_lo, max_iter, tol):
                 at_hi[i] = False
                 done = False
         if done:
-            return x, True, at_lo
-    return np.zeros(n), False, at_lo
+            return x, True, at_lo, L, new
+    return np.zeros(n), False, at_lo, L, new
+
+
+_factors: dict[tuple[int, bytes], tuple] = {}   # Cholesky factors of H_FF by (id(H), free set)
+
+
+def _cached_factor(H: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """Factor of H on the free variables. QP-z's Hessian is the same every tick and its free
+    sets repeat with the gait, so the factors are kept (with the Hessian, which keeps its id
+    from being reused)."""
+    key = (id(H), free.tobytes())
+    hit = _factors.get(key)
+    if hit is not None and hit[0] is H:
+        return hit[1]
+    factor = free_factor(H, free) if free.any() else np.zeros((0, 0))
+    _keep(H, free, factor)
+    return factor
+
+
+def _keep(H: np.ndarray, free: np.ndarray, factor: np.ndarray) -> None:
+    if len(_factors) >= 256:
+        _factors.clear()
+    _factors[(id(H), free.tobytes())] = (H, factor)
 
 
 def solve_box_qp(p: Problem, active_lo: np.ndarray | None = None, max_iter: int = 50,
@@ -68,13 +108,18 @@ def solve_box_qp(p: Problem, active_lo: np.ndarray | None = None, max_iter: int 
     bound (e.g. the previous tick's). Returns the solution and the final lower-active set."""
     t0 = time.perf_counter()
     n = p.H.shape[0]
-    guess = np.zeros(n, bool) if active_lo is None else np.asarray(active_lo, dtype=bool)
     c = np.ascontiguousarray
+    H, g, l, u = c(p.H, dtype=float), c(p.g, dtype=float), c(p.l, dtype=float), c(p.u, dtype=float)
+    pinned = l >= u
+    guess = np.zeros(n, bool) if active_lo is None else np.asarray(active_lo, dtype=bool) & ~pinned
     try:
-        x, ok, at_lo = _solve(c(p.H, dtype=float), c(p.g, dtype=float), c(p.l, dtype=float),
-                              c(p.u, dtype=float), guess, max_iter, tol)
+        factor = _cached_factor(p.H, ~(pinned | guess))
+        x, ok, at_lo, final, new = _solve(H, g, l, u, guess, factor, max_iter, tol)
     except np.linalg.LinAlgError:     # not positive definite on a free set: the caller falls back
         ok, at_lo = False, guess
+    else:
+        if new:
+            _keep(p.H, ~(pinned | at_lo), final)
     ms = (time.perf_counter() - t0) * 1e3
     if ok:
         return Solution(x, True, "BOXQP_SOLVED", ms), at_lo

@@ -19,7 +19,7 @@ from .footsteps import FootstepVars, footstep_terms
 from .jit import kernel
 from .params import MpcParams
 from .qp import INF, Problem
-from .timeline import FLIGHT, Timeline
+from .timeline import Timeline
 
 @dataclass(frozen=True)
 class HorizontalProblem:
@@ -31,12 +31,13 @@ class HorizontalProblem:
     first_interval: tuple     # (Phi, B, D) of the interval [t_k, t_k + delta], for the prediction
 
 
-def _rotated(tl: Timeline, support: np.ndarray, footstep_indices: np.ndarray) -> bool:
+def _rotated(tl: Timeline, C: int, footstep_indices: np.ndarray) -> bool:
     """True when some region of the problem is rotated off the world axes (x and y couple)."""
     plan_yaw = tl.window.yaw_plan
     if not plan_yaw.any():
         return False     # every orientation of the window (and so every sample's) is exactly zero
-    yaws = np.concatenate([tl.yaw_rad[:len(support)][support], plan_yaw[footstep_indices]])
+    support = ~tl.flight[:C]
+    yaws = np.concatenate([tl.yaw_rad[:C][support], plan_yaw[footstep_indices]])
     return bool(np.any(np.abs(np.sin(yaws)) > 1e-12))
 
 
@@ -151,18 +152,24 @@ def _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, 
 
 
 @kernel
-def _qp_xy(C, F, delta_s, lambda_1ps2, omega, col, slide, var_slot, xy, support, first_kept,
-           prev_zmp, alpha, beta, x0, y0, g_tan_x, half_x, half_y, lb, ub, kr, kc, kv, lk, uk,
-           with_axis_rows):
+def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot, xy, flight,
+           have_prev, prev_x, prev_y, alpha, beta, x0, vx0, y0, vy0, tilted, slope_rad, g, half_x,
+           half_y, lb, ub, kr, kc, kv, lk, uk, with_axis_rows):
     """Every array of QP-xy that does not depend on the orientations (see _cost_and_stability
-    and _axis_rows), the stability row with the gravity disturbance of (29)-(30) (g_tan_x: the
-    tangential gravity per sample, along +x), and the first interval's (Phi, B, D)."""
-    phi, B, D = interval_matrices(lambda_1ps2, delta_s)
+    and _axis_rows), the stability row with the gravity disturbance of (29)-(30) (the
+    tangential gravity -g sin(slope) along +x), and the first interval's (Phi, B, D)."""
+    support = ~flight[:C]
+    first_kept = have_prev and support[0]
+    prev_zmp = np.array([prev_x, prev_y])
+    col = step - first_step
+    phi, B, D = interval_matrices(lambda_1ps2[:C], delta_s)
     c_zmp, c_state, c_dist = stability_row(phi, B, D, omega)
     tw = tail_weights(omega, delta_s, col.shape[0] - 1 - C)
     Wv, c_xy, H1, q, a, b = _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept,
-                                                prev_zmp, alpha, beta, c_zmp, tw, c_state, x0, y0)
-    if np.any(g_tan_x != 0.0):
+                                                prev_zmp, alpha, beta, c_zmp, tw, c_state,
+                                                np.array([x0, vx0]), np.array([y0, vy0]))
+    if tilted:
+        g_tan_x = -g * np.sin(slope_rad)
         dist = 0.0
         for i in range(tw.shape[0]):
             dist += tw[i] * g_tan_x[C + i]
@@ -171,7 +178,7 @@ def _qp_xy(C, F, delta_s, lambda_1ps2, omega, col, slide, var_slot, xy, support,
         rows, lo, hi = _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, uk)
     else:
         rows, lo, hi = np.zeros((2, 0, C + F)), np.zeros((2, 0)), np.zeros((2, 0))
-    return Wv, c_xy, H1, q, a, b, rows, lo, hi, phi[0], B[0], D[0]
+    return Wv, c_xy, H1, q, a, b, rows, lo, hi, phi[0], B[0], D[0], support
 
 
 def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_m: float,
@@ -189,19 +196,17 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     fv, fr = footstep_terms(params, tl, t_k_s, swing_foot_xy, landed_xy)
     n1 = C + F
 
-    support = tl.phase[:C] != FLIGHT
-    first_kept = prev_zmp_xy is not None and bool(support[0])
-    prev = np.zeros(2) if prev_zmp_xy is None else np.asarray(prev_zmp_xy, dtype=float)
+    have_prev = prev_zmp_xy is not None
+    prev_x, prev_y = (float(prev_zmp_xy[0]), float(prev_zmp_xy[1])) if have_prev else (0.0, 0.0)
     omega = math.sqrt(g / max(h_end_m, 1e-3))   # lambda_LIP = g / h^{k+C} (see NOTES)
-    g_tan_x = -g * np.sin(tl.slope_rad)         # tangential gravity along +x on a ramp
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
     lb, ub, kr, kc, kv, lk, uk = fr.lb, fr.ub, fr.rows, fr.cols, fr.vals, fr.lk, fr.uk
-    coupled = _rotated(tl, support, fv.indices)
-    Wv, c_xy, H1, q, a, b, rows, lo, hi, phi0, B0, D0 = _qp_xy(
-        C, F, d, np.ascontiguousarray(lambda_1ps2[:C], dtype=float), omega, tl.step - fv.indices[0],
-        tl.slide, fv.var_slot, fv.xy_m, support, first_kept, prev, params.alpha_xy, params.beta_xy,
-        np.asarray(x0, dtype=float), np.asarray(y0, dtype=float), g_tan_x, half[0], half[1],
-        lb, ub, kr, kc, kv, lk, uk, not coupled)
+    coupled = _rotated(tl, C, fv.indices)
+    Wv, c_xy, H1, q, a, b, rows, lo, hi, phi0, B0, D0, support = _qp_xy(
+        C, F, d, np.ascontiguousarray(lambda_1ps2, dtype=float), omega, tl.step, int(fv.indices[0]),
+        tl.slide, fv.var_slot, fv.xy_m, tl.flight, have_prev, prev_x, prev_y, params.alpha_xy,
+        params.beta_xy, float(x0[0]), float(x0[1]), float(y0[0]), float(y0[1]), tl.tilted,
+        tl.slope_rad, g, half[0], half[1], lb, ub, kr, kc, kv, lk, uk, not coupled)
     first = (phi0, B0, D0)
     if not coupled:   # the paper's QP-x and QP-y
         A = a.reshape(1, n1)

@@ -40,6 +40,8 @@ class Timeline:
     footsteps: tuple[Footstep, ...]   # plan footsteps of the window, padded so that step j + 1 exists
     first_index: int                  # index in the plan of footsteps[0]
     window: WindowArrays              # the footsteps' values as arrays
+    flight: np.ndarray                # phase == FLIGHT
+    tilted: bool                      # some sample has a non-zero slope
 
     @property
     def support(self) -> np.ndarray:
@@ -149,6 +151,8 @@ def _sample(t_k_s, delta_s, n_samples, start, ss, inv_tr, transition_phase, z, d
     h_ref = np.empty(n)
     yaw_mc = np.empty(n)
     slope_s = np.zeros(n)
+    flight = np.zeros(n, np.bool_)
+    tilted = False
     jj = max(np.searchsorted(start, t_k_s + _EPS_S, side="right") - 1, 0)
     last = start.shape[0] - 2
     for i in range(n):
@@ -162,15 +166,17 @@ def _sample(t_k_s, delta_s, n_samples, start, ss, inv_tr, transition_phase, z, d
         if tau < ss[ji] - _EPS_S:
             phase[i] = SINGLE
             slope_s[i] = slope[ji]
+            tilted = tilted or slope[ji] != 0.0
             sl = 0.0
         else:
             phase[i] = transition_phase[ji]
+            flight[i] = phase[i] == FLIGHT
             sl = min(max((tau - ss[ji]) * inv_tr[ji], 0.0), 1.0)
         slide[i] = sl
         z_mc[i] = z[ji] + sl * dz[ji]
         h_ref[i] = h[ji] + sl * dh[ji]
         yaw_mc[i] = yaw[ji] + sl * dyaw[ji]
-    return t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s
+    return t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s, flight, tilted
 
 
 def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
@@ -178,7 +184,7 @@ def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Tim
     t_end = t_k_s + delta_s * n_samples
     first, window = _window(plan, t_k_s, t_end)
     a = _arrays(window, t_end)
-    t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s = _sample(
+    t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s, flight, tilted = _sample(
         float(t_k_s), float(delta_s), int(n_samples), a.start, a.ss, a.inv_tr, a.transition_phase,
         a.z, a.dz, a.h, a.dh, a.yaw, a.dyaw, a.slope)
     j0 = int(j[0])
@@ -186,4 +192,4 @@ def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Tim
     left = end - t_k_s
     return Timeline(t_s=t, step=j, phase=phase, slide=slide, z_mc_m=z_mc, h_m=h_ref,
                     yaw_rad=yaw_mc, slope_rad=slope_s, time_left_s=float(max(left, 0.0)),
-                    footsteps=a.steps, first_index=first, window=a)
+                    footsteps=a.steps, first_index=first, window=a, flight=flight, tilted=tilted)

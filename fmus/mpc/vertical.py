@@ -17,7 +17,7 @@ import numpy as np
 from .jit import kernel
 from .params import MpcParams
 from .qp import INF, Problem
-from .timeline import FLIGHT, Timeline
+from .timeline import Timeline
 
 
 @dataclass(frozen=True)
@@ -54,24 +54,31 @@ class VerticalModel:
         # on level ground (no tilted support in the horizon) g'_z = g throughout
         self.g_level = np.full(C, g)
         self.g_level.setflags(write=False)
+        # the QP-z gradient is linear in (z^k, zdot^k, Z_c*, g'_z):
+        # grad = z^k gz0 + zdot^k gv0 - G_ref Z_c* - G_g g'_z
+        self.grad_ref = 2.0 * self.AzT
+        self.grad_gravity = 2.0 * (self.AzT @ self.Sz + params.alpha_z * self.AvT @ self.Sv)
+        self.grad_z0 = 2.0 * self.AzT @ np.ones(C)
+        self.grad_zdot0 = 2.0 * (self.AzT @ self.n_delta + params.alpha_z * self.AvT @ np.ones(C))
+        self.grad_level = self.grad_gravity @ self.g_level
 
     def gravity_normal(self, tl: Timeline) -> np.ndarray:
         """g'_z per interval: the gravity component normal to the support patch (eq. (25))."""
-        C = self.params.C
-        if not tl.slope_rad[:C].any():
+        if not tl.tilted:
             return self.g_level
-        return self.params.gravity_mps2 * np.cos(tl.slope_rad[:C])
+        return self.params.gravity_mps2 * np.cos(tl.slope_rad[:self.params.C])
 
 
 @kernel
-def _qp_z_terms(AzT, AvT, Sz, Sv, n_delta, gz, z_ref, z0_m, zdot0_mps, alpha_z, beta_w, w_prev,
-                flight, slope_rad, w_min_level, w_per_sin):
-    """Gradient and bounds of QP-z in w = f_z / (m g)."""
-    z_err = z0_m + n_delta * zdot0_mps - Sz @ gz - z_ref
-    v_free = zdot0_mps - Sv @ gz
-    grad = 2.0 * (AzT @ z_err + alpha_z * (AvT @ v_free))
+def _qp_z_terms(grad_ref, grad_gravity, grad_z0, grad_zdot0, grad_level, level, gz, z_mc, h, z0_m,
+                zdot0_mps, beta_w, w_prev, flight, slope_rad, w_min_level, w_per_sin):
+    """Gradient and bounds of QP-z in w = f_z / (m g); z_mc, h, flight, slope_rad: the samples
+    of the timeline (the first C + 1 are used)."""
+    C = grad_z0.shape[0]
+    z_ref = z_mc[1:C + 1] + h[1:C + 1]                 # eq. (11)
+    grad = z0_m * grad_z0 + zdot0_mps * grad_zdot0 - grad_ref @ z_ref
+    grad -= grad_level if level else grad_gravity @ gz
     grad[0] -= 2.0 * beta_w * w_prev
-    C = grad.shape[0]
     lo = np.empty(C)
     hi = np.empty(C)
     for i in range(C):
@@ -86,28 +93,29 @@ def _qp_z_terms(AzT, AvT, Sz, Sv, n_delta, gz, z_ref, z0_m, zdot0_mps, alpha_z, 
 def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
                f_prev_N: float) -> Problem:
     p = model.params
-    C, g, mg = p.C, p.gravity_mps2, p.mass_kg * p.gravity_mps2
-    z_ref = tl.z_mc_m[1:C + 1] + tl.h_m[1:C + 1]                 # eq. (11)
-    grad, lo, hi = _qp_z_terms(model.AzT, model.AvT, model.Sz, model.Sv, model.n_delta,
-                               model.gravity_normal(tl), z_ref, float(z0_m), float(zdot0_mps),
-                               p.alpha_z, model.beta_w, f_prev_N / mg, tl.phase[:C] == FLIGHT,
-                               tl.slope_rad[:C], p.f_min_N / mg,
+    g, mg = p.gravity_mps2, p.mass_kg * p.gravity_mps2
+    gz = model.gravity_normal(tl)
+    grad, lo, hi = _qp_z_terms(model.grad_ref, model.grad_gravity, model.grad_z0, model.grad_zdot0,
+                               model.grad_level, gz is model.g_level, gz, tl.z_mc_m, tl.h_m,
+                               float(z0_m), float(zdot0_mps), model.beta_w, f_prev_N / mg,
+                               tl.flight, tl.slope_rad, p.f_min_N / mg,
                                p.mass_kg * g / p.friction_coefficient / mg)
     return Problem(H=model.H, g=grad, A=model.no_rows, b=model.no_rhs, C=model.eye, l=lo, u=hi)
 
 
 @kernel
-def _prediction(Sz, Sv, n_delta, gz, z_mc, flight, z0_m, zdot0_mps, w, g):
-    """Heights and velocities z^k .. z^{k+C} under the inputs w, and lambda of (6), (12)."""
+def _prediction(delta_s, gz, z_mc, flight, z0_m, zdot0_mps, w, g):
+    """Heights and velocities z^k .. z^{k+C} under the inputs w (constant accelerations
+    g w - g'_z over each interval), and lambda of (6), (12)."""
     C = w.shape[0]
-    a = g * w - gz
     z = np.empty(C + 1)
     v = np.empty(C + 1)
-    z[0], v[0] = z0_m, zdot0_mps
-    z[1:] = z0_m + n_delta * zdot0_mps + Sz @ a
-    v[1:] = zdot0_mps + Sv @ a
     lam = np.zeros(C)
+    z[0], v[0] = z0_m, zdot0_mps
     for i in range(C):
+        a = g * w[i] - gz[i]
+        z[i + 1] = z[i] + delta_s * v[i] + 0.5 * delta_s * delta_s * a
+        v[i + 1] = v[i] + delta_s * a
         if not flight[i]:
             lam[i] = g * w[i] / max(z[i] - z_mc[i], 1e-3)
     return z, v, lam
@@ -117,8 +125,8 @@ def vertical_prediction(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_m
                         w: np.ndarray) -> VerticalPrediction:
     """Predicted heights, velocities and lambda from the QP-z solution w."""
     p = model.params
-    C, g = p.C, p.gravity_mps2
-    z, v, lam = _prediction(model.Sz, model.Sv, model.n_delta, model.gravity_normal(tl),
-                            tl.z_mc_m[:C], tl.phase[:C] == FLIGHT, float(z0_m), float(zdot0_mps),
+    g = p.gravity_mps2
+    z, v, lam = _prediction(p.delta_s, model.gravity_normal(tl), tl.z_mc_m, tl.flight,
+                            float(z0_m), float(zdot0_mps),
                             np.ascontiguousarray(w, dtype=float), g)
     return VerticalPrediction(f_z_N=w * p.mass_kg * g, z_m=z, zdot_mps=v, lambda_1ps2=lam)
