@@ -174,11 +174,18 @@ def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot,
         for i in range(tw.shape[0]):
             dist += tw[i] * g_tan_x[C + i]
         b[0] -= dist / omega**2 + c_dist @ g_tan_x[:C]
+    bounds = np.empty((2, 2, C + 2 * F))      # [lo, hi] of each axis
     if with_axis_rows:
-        rows, lo, hi = _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, uk)
+        rows, bounds[0], bounds[1] = _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub,
+                                                kr, kc, kv, lk, uk)
     else:
-        rows, lo, hi = np.zeros((2, 0, C + F)), np.zeros((2, 0)), np.zeros((2, 0))
-    return Wv, c_xy, H1, q, a, b, rows, lo, hi, phi[0], B[0], D[0], support
+        rows = np.zeros((2, 0, C + F))
+    # packed outputs (each array returned costs about a microsecond): [a, b], the first
+    # interval's (Phi, B, D) flat, the moving constraint [Wv, c_xy]
+    ab = np.concatenate((a, b))
+    first = np.concatenate((phi[0].ravel(), B[0], D[0]))
+    centre = np.concatenate((Wv, c_xy), axis=1)
+    return H1, q, ab, rows, bounds, first, centre
 
 
 def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_m: float,
@@ -202,19 +209,21 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
     lb, ub, kr, kc, kv, lk, uk = fr.lb, fr.ub, fr.rows, fr.cols, fr.vals, fr.lk, fr.uk
     coupled = _rotated(tl, C, fv.indices)
-    Wv, c_xy, H1, q, a, b, rows, lo, hi, phi0, B0, D0, support = _qp_xy(
+    H1, q, ab, rows, (lo, hi), first, centre = _qp_xy(
         C, F, d, np.ascontiguousarray(lambda_1ps2, dtype=float), omega, tl.step, int(fv.indices[0]),
         tl.slide, fv.var_slot, fv.xy_m, tl.flight, have_prev, prev_x, prev_y, params.alpha_xy,
         params.beta_xy, float(x0[0]), float(x0[1]), float(y0[0]), float(y0[1]), tl.tilted,
         tl.slope_rad, g, half[0], half[1], lb, ub, kr, kc, kv, lk, uk, not coupled)
-    first = (phi0, B0, D0)
+    a, b = ab[:n1], ab[n1:]
+    first = (first[:4].reshape(2, 2), first[4:6], first[6:])
     if not coupled:   # the paper's QP-x and QP-y
         A = a.reshape(1, n1)
         axes = tuple(Problem(H=H1, g=q[k], A=A, b=b[k:k + 1], C=rows[k], l=lo[k], u=hi[k])
                      for k in (0, 1))
         return HorizontalProblem(None, axes, fv, False, omega, first)
     # ZMP constraints (13) in the frame of the moving region: rows R(yaw)^T (p_z - p_mc)
-    WvC = Wv[:C]
+    WvC, c_xy = centre[:C, :F], centre[:, F:]
+    support = ~tl.flight[:C]
     M = np.zeros((C, n1))
     M[np.arange(C), np.arange(C)] = 1.0
     M[:, C:] = -WvC

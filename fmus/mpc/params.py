@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 from typing import Any
 
 from ..common.errors import ConfigError
@@ -48,12 +49,12 @@ class MpcParams:
         if self.max_footsteps < 1:
             raise ConfigError("mpc.max_footsteps must be >= 1")
 
-    @property
+    @cached_property
     def C(self) -> int:
         """Control horizon in samples."""
         return int(round(self.control_horizon_s / self.delta_s))
 
-    @property
+    @cached_property
     def P(self) -> int:
         """Preview horizon in samples."""
         return int(round(self.preview_horizon_s / self.delta_s))

@@ -141,42 +141,38 @@ def _arrays(window: tuple[Footstep, ...], t_end_s: float) -> WindowArrays:
 @kernel
 def _sample(t_k_s, delta_s, n_samples, start, ss, inv_tr, transition_phase, z, dz, h, dh, yaw, dyaw,
             slope):
-    """Per-sample step index, phase, slide and the blended z_mc, h, yaw; the slope in single support."""
+    """Per-sample values, packed (one array is returned faster than several): floats (6, n):
+    time, slide, z_mc, h, yaw, slope (in single support); ints (2, n): step index, phase;
+    the flight mask; whether some sample is tilted."""
     n = n_samples + 1
-    t = np.empty(n)
-    j = np.empty(n, np.int64)
-    phase = np.empty(n, np.int64)
-    slide = np.zeros(n)
-    z_mc = np.empty(n)
-    h_ref = np.empty(n)
-    yaw_mc = np.empty(n)
-    slope_s = np.zeros(n)
+    out = np.zeros((6, n))
+    ints = np.empty((2, n), np.int64)
     flight = np.zeros(n, np.bool_)
     tilted = False
     jj = max(np.searchsorted(start, t_k_s + _EPS_S, side="right") - 1, 0)
     last = start.shape[0] - 2
     for i in range(n):
         ti = t_k_s + delta_s * i
-        t[i] = ti
+        out[0, i] = ti
         while jj + 1 < start.shape[0] and start[jj + 1] <= ti + _EPS_S:
             jj += 1
         ji = min(jj, last)
-        j[i] = ji
+        ints[0, i] = ji
         tau = ti - start[ji]
         if tau < ss[ji] - _EPS_S:
-            phase[i] = SINGLE
-            slope_s[i] = slope[ji]
+            ints[1, i] = SINGLE
+            out[5, i] = slope[ji]
             tilted = tilted or slope[ji] != 0.0
             sl = 0.0
         else:
-            phase[i] = transition_phase[ji]
-            flight[i] = phase[i] == FLIGHT
+            ints[1, i] = transition_phase[ji]
+            flight[i] = transition_phase[ji] == FLIGHT
             sl = min(max((tau - ss[ji]) * inv_tr[ji], 0.0), 1.0)
-        slide[i] = sl
-        z_mc[i] = z[ji] + sl * dz[ji]
-        h_ref[i] = h[ji] + sl * dh[ji]
-        yaw_mc[i] = yaw[ji] + sl * dyaw[ji]
-    return t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s, flight, tilted
+        out[1, i] = sl
+        out[2, i] = z[ji] + sl * dz[ji]
+        out[3, i] = h[ji] + sl * dh[ji]
+        out[4, i] = yaw[ji] + sl * dyaw[ji]
+    return out, ints, flight, tilted
 
 
 def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Timeline:
@@ -184,9 +180,11 @@ def sample_plan(plan: Plan, t_k_s: float, delta_s: float, n_samples: int) -> Tim
     t_end = t_k_s + delta_s * n_samples
     first, window = _window(plan, t_k_s, t_end)
     a = _arrays(window, t_end)
-    t, j, phase, slide, z_mc, h_ref, yaw_mc, slope_s, flight, tilted = _sample(
+    out, ints, flight, tilted = _sample(
         float(t_k_s), float(delta_s), int(n_samples), a.start, a.ss, a.inv_tr, a.transition_phase,
         a.z, a.dz, a.h, a.dh, a.yaw, a.dyaw, a.slope)
+    t, slide, z_mc, h_ref, yaw_mc, slope_s = out
+    j, phase = ints
     j0 = int(j[0])
     end = a.start[j0] + a.ss[j0] if phase[0] == SINGLE else a.start[j0] + a.ss[j0] + a.tr[j0]
     left = end - t_k_s
