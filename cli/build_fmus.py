@@ -10,6 +10,9 @@ def add_arguments(parser) -> None:
                         help="output folder (default: build/fmus)")
     parser.add_argument("--only", choices=("planner", "mpc", "kinematics"), action="append",
                         help="build only this FMU (repeatable)")
+    parser.add_argument("--no-cache", action="store_true",
+                        help="build anew instead of copying the FMUs built before from the same "
+                             "sources (kept in $ISMPC_CACHE_DIR/fmus or ~/.cache/ismpc/fmus)")
     parser.add_argument("--markdown", action="store_true",
                         help="also print the variable tables and host requirements (README text)")
 
@@ -20,7 +23,7 @@ def run(args) -> int:
 
     kinds = tuple(args.only) if args.only else ("planner", "mpc", "kinematics")
     try:
-        paths = build_fmus(args.out, kinds)
+        paths = build_fmus(args.out, kinds, cache=not args.no_cache)
     except IsmpcError as exc:
         print(f"ismpc build-fmus: {exc}", file=sys.stderr)
         return 2

@@ -10,14 +10,19 @@ passes fmpy.validation.validate_fmu with no problem.
 from __future__ import annotations
 
 import importlib
+import os
 import re
+import shutil
+import subprocess
 import sys
 import sysconfig
 import tempfile
+import zipfile
 from pathlib import Path
 
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.fmi_bundle import Bundle, bundle_name, stage_bundle
+from ismpc.fmus.fmi_jit_cache import stamp_sources
 from ismpc.fmus.fmi_model_description import fix_fmu
 
 _COMMON = ("fmus/common", "fmus/fmi_variables.py", "fmus/fmi_plan_codec.py",
@@ -30,7 +35,7 @@ FMUS: dict[str, tuple[Bundle, str]] = {
                                   "robots")),
                 "ismpc.fmus.fmi_planner_io:VARIABLES"),
     "mpc": (Bundle("mpc", "fmus/mpc/fmu_adapter.py",
-                   _COMMON + ("fmus/mpc", "fmus/fmi_mpc_io.py", "robots")),
+                   _COMMON + ("fmus/mpc", "fmus/fmi_mpc_io.py", "fmus/fmi_jit_cache.py", "robots")),
             "ismpc.fmus.fmi_mpc_io:VARIABLES"),
     "kinematics": (Bundle("kinematics", "fmus/kinematics/fmu_adapter.py",
                           _COMMON + ("fmus/kinematics", "fmus/fmi_kinematics_io.py",
@@ -40,7 +45,7 @@ FMUS: dict[str, tuple[Bundle, str]] = {
 # third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
 RUNTIME_PACKAGES = {
     "planner": ("numpy", "yaml"),
-    "mpc": ("numpy", "scipy", "qpsolvers", "proxsuite", "yaml"),
+    "mpc": ("numpy", "scipy", "numba", "qpsolvers", "proxsuite", "yaml"),
     "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
 }
 
@@ -50,24 +55,83 @@ def variable_table(kind: str):
     return getattr(importlib.import_module(module), attr)
 
 
-def build_fmu(kind: str, out_dir: Path) -> Path:
-    """Build out_dir/<kind>.fmu and return its path."""
-    from pythonfmu.builder import FmuBuilder
+# kind -> the module whose compile_kernels() compiles the FMU's numba kernels at build time
+COMPILED = {"mpc": "fmus.mpc.warmup"}
 
+
+def _compile_kernels(staging: Path, package: str, module: str) -> None:
+    """Compile the staged copy's kernels into its __pycache__ folders (in a separate process,
+    which imports the staged copy under its FMU name), after fixing its sources' times."""
+    stamp_sources(staging / package)
+    code = (f"import sys; sys.path.insert(0, {str(staging)!r}); "
+            f"from {package}.{module} import compile_kernels; compile_kernels()")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise ConfigError(f"compiling the kernels of the FMU package {package} failed:\n"
+                          f"{done.stderr[-2000:]}")
+
+
+def _add_kernel_cache(fmu: Path, pkg: Path) -> None:
+    """Put the compiled kernels (numba's .nbi / .nbc files) into the FMU's resources beside
+    their sources (the FMU builder leaves __pycache__ folders out)."""
+    with zipfile.ZipFile(fmu, "a") as z:
+        for f in sorted(pkg.rglob("__pycache__/*.nb[ic]")):
+            z.write(f, arcname=str(Path("resources") / pkg.name / f.relative_to(pkg)))
+
+
+def fmu_cache_dir() -> Path:
+    """Where built FMUs are kept for reuse: $ISMPC_CACHE_DIR/fmus, else the user's cache
+    folder ($XDG_CACHE_HOME or ~/.cache)/ismpc/fmus."""
+    root = os.environ.get("ISMPC_CACHE_DIR")
+    if root:
+        return Path(root) / "fmus"
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "ismpc" / "fmus"
+
+
+def _cache_key(kind: str) -> str:
+    """The FMU's bundle name (a hash of its sources) and what its compiled kernels depend on."""
+    import numba
+
+    return f"{bundle_name(FMUS[kind][0])}-py{sys.version_info[0]}{sys.version_info[1]}-numba{numba.__version__}"
+
+
+def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
+    """Build out_dir/<kind>.fmu and return its path. cache: reuse the FMU built from the same
+    sources before (fmu_cache_dir(); building the MPC FMU compiles its kernels, half a minute),
+    and keep a new one there."""
     if kind not in FMUS:
         raise ConfigError(f"unknown FMU {kind!r}; valid: {', '.join(FMUS)}")
-    bundle, _ = FMUS[kind]
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    if not cache:
+        return _build(kind, out_dir)
+    kept = fmu_cache_dir() / _cache_key(kind) / f"{kind}.fmu"
+    if not kept.is_file():
+        kept.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(prefix=f".{kind}_", dir=kept.parent.parent) as tmp:
+            os.replace(_build(kind, Path(tmp)), kept)   # atomic: parallel builds keep one
+    dest = out_dir / f"{kind}.fmu"
+    shutil.copyfile(kept, dest)
+    return dest
+
+
+def _build(kind: str, out_dir: Path) -> Path:
+    from pythonfmu.builder import FmuBuilder
+
+    bundle, _ = FMUS[kind]
     name = bundle_name(bundle)
     with tempfile.TemporaryDirectory(prefix=f"ismpc_fmu_{kind}_") as tmp:
         staging = Path(tmp)
         pkg, slave = stage_bundle(bundle, staging)
+        if kind in COMPILED:
+            _compile_kernels(staging, name, COMPILED[kind])
         try:
             fmu = Path(FmuBuilder.build_FMU(
                 slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg],
                 # the MPC and the kinematics step by their sampling time only
                 canHandleVariableCommunicationStepSize=kind == "planner"))
+            if kind in COMPILED:
+                _add_kernel_cache(fmu, staging / name)
         finally:
             # the builder imported the staged copy: forget it, the FMU brings its own
             while str(staging) in sys.path:
@@ -79,9 +143,10 @@ def build_fmu(kind: str, out_dir: Path) -> Path:
     return fmu
 
 
-def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics")) -> list[Path]:
+def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics"),
+               cache: bool = True) -> list[Path]:
     """Build the FMUs into out_dir (planner.fmu, mpc.fmu, kinematics.fmu); returns their paths."""
-    return [build_fmu(kind, out_dir) for kind in kinds]
+    return [build_fmu(kind, out_dir, cache) for kind in kinds]
 
 
 def _group_name(name: str) -> str:

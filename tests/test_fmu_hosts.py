@@ -213,3 +213,24 @@ def test_a_c_host_runs_the_fmu_with_the_documented_environment(fmu_dir, expected
     rows = np.array([[float(x) for x in line.split(",")] for line in proc.stdout.split()])
     assert rows.shape == (STEPS, 3)
     assert np.max(np.abs(rows - expected)) <= 1e-9
+
+
+def test_the_mpc_fmu_carries_its_compiled_kernels(fmu_dir, expected):
+    """A fresh host unpacks mpc.fmu and ticks it: every numba kernel is loaded from the FMU's
+    own resources (compiled at build time), none is compiled or saved, and the trajectory is
+    the core's. NUMBA_DEBUG_CACHE makes numba log each cache load and save."""
+    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
+    proc = subprocess.run([sys.executable, "-c", _HIDDEN_ISMPC, str(fmu_dir / "mpc.fmu"),
+                           json.dumps(_inputs()), str(STEPS)], capture_output=True, text=True,
+                          timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr
+    log = proc.stdout.splitlines()
+    rows = json.loads(log[-2])
+    assert np.max(np.abs(np.array(rows) - expected)) <= 1e-9
+    loaded = [line for line in log if line.startswith("[cache] data loaded from")]
+    assert not [line for line in log if line.startswith("[cache] data saved")]
+    with zipfile.ZipFile(fmu_dir / "mpc.fmu") as z:
+        carried = [n for n in z.namelist() if n.endswith(".nbc")]
+    assert carried and len(loaded) >= 10
+    # loaded from the unpacked FMU's resources, under its bundle's name
+    assert all("/resources/ismpc_mpc_" in line for line in loaded)

@@ -14,6 +14,10 @@ from __future__ import annotations
 
 import traceback
 
+from ismpc.fmus.fmi_jit_cache import restore_source_stamps
+
+restore_source_stamps()   # before the MPC modules are imported: their compiled kernels stay valid
+
 from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
