@@ -26,7 +26,8 @@ _STATUS = ("ACTIVESET_SOLVED", "ACTIVESET_FAILED", "ACTIVESET_MAX_ITER")
 
 @kernel
 def cholesky(H):
-    """(L, ok): lower Cholesky factor of H, ok False when H is not positive definite.
+    """(L, first, ok): lower Cholesky factor of H, the column of the first non-zero of each of
+    its rows, ok False when H is not positive definite.
 
     Envelope (profile) Cholesky: L is zero left of each row's first non-zero of H, so only the
     envelope is computed. QP-xy's Hessian is tridiagonal in the ZMP samples with F dense
@@ -52,40 +53,40 @@ def cholesky(H):
             elif s > 1e-14:
                 L[i, i] = np.sqrt(s)
             else:
-                return L, False
-    return L, True
+                return L, first, False
+    return L, first, True
 
 
 @kernel
-def cho_solve(L, r):
-    """H^-1 r for H = L L' (r a vector)."""
+def cho_solve(L, first, r):
+    """H^-1 r for H = L L' (r a vector); first: where each row of L starts (0: dense)."""
     n = L.shape[0]
-    y = np.empty(n)
-    for i in range(n):
-        s = r[i]
-        for j in range(i):
+    y = r.copy()
+    for i in range(n):            # L y = r
+        s = y[i]
+        for j in range(first[i], i):
             s -= L[i, j] * y[j]
         y[i] = s / L[i, i]
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for j in range(i + 1, n):
-            s -= L[j, i] * y[j]
-        y[i] = s / L[i, i]
+    for i in range(n - 1, -1, -1):   # L' x = y, row by row of L
+        y[i] /= L[i, i]
+        xi = y[i]
+        for j in range(first[i], i):
+            y[j] -= L[i, j] * xi
     return y
 
 
 @kernel
-def _cho_solve_rows(L, E):
+def _cho_solve_rows(L, first, E):
     """H^-1 E' as an (n, k) array, for the k rows of E."""
     k, n = E.shape
     Y = np.empty((n, k))
     for c in range(k):
-        Y[:, c] = cho_solve(L, E[c])
+        Y[:, c] = cho_solve(L, first, E[c])
     return Y
 
 
 @kernel
-def _solve(L, g, A, b, Cm, l, u, at_lo, at_hi, max_iter, tol, eq_tol):
+def _solve(L, first, g, A, b, Cm, l, u, at_lo, at_hi, max_iter, tol, eq_tol):
     """The active-set iteration. Returns (x, status, at_lo, at_hi)."""
     m, n = Cm.shape
     n_eq = A.shape[0]
@@ -94,7 +95,7 @@ def _solve(L, g, A, b, Cm, l, u, at_lo, at_hi, max_iter, tol, eq_tol):
         if pinned[i]:
             at_lo[i] = True
             at_hi[i] = False
-    x0 = -cho_solve(L, g)
+    x0 = -cho_solve(L, first, g)
     x = x0
     for _ in range(max_iter):
         work = np.nonzero(at_lo | at_hi)[0]
@@ -109,11 +110,11 @@ def _solve(L, g, A, b, Cm, l, u, at_lo, at_hi, max_iter, tol, eq_tol):
                 i = work[r]
                 E[n_eq + r] = Cm[i]
                 e[n_eq + r] = l[i] if at_lo[i] else u[i]
-            Y = _cho_solve_rows(L, E)
-            Ls, ok = cholesky(E @ Y)
+            Y = _cho_solve_rows(L, first, E)
+            Ls, first_s, ok = cholesky(E @ Y)
             if not ok:           # dependent working rows
                 return x0, FAILED, at_lo, at_hi
-            lam = cho_solve(Ls, E @ x0 - e)
+            lam = cho_solve(Ls, first_s, E @ x0 - e)
             x = x0 - Y @ lam
         else:
             x = x0
@@ -164,18 +165,19 @@ def shifted_working_set(prev_lo, prev_hi, l, u, zmp_rows, second_axis_rows):
     return lo, hi
 
 
-def factor_hessian(H: np.ndarray) -> np.ndarray | None:
-    """Lower Cholesky factor of H, or None when H is not positive definite."""
-    L, ok = cholesky(np.ascontiguousarray(H, dtype=float))
-    return L if ok else None
+def factor_hessian(H: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(L, first): the lower Cholesky factor of H and where its rows start, or None when H is
+    not positive definite."""
+    L, first, ok = cholesky(np.ascontiguousarray(H, dtype=float))
+    return (L, first) if ok else None
 
 
-def factor_solve(factor: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+def factor_solve(factor: tuple[np.ndarray, np.ndarray], rhs: np.ndarray) -> np.ndarray:
     """H^-1 rhs from the factor of factor_hessian (rhs a vector or a matrix of columns)."""
     rhs = np.asarray(rhs, dtype=float)
     if rhs.ndim == 1:
-        return cho_solve(factor, np.ascontiguousarray(rhs))
-    return _cho_solve_rows(factor, np.ascontiguousarray(rhs.T))
+        return cho_solve(*factor, np.ascontiguousarray(rhs))
+    return _cho_solve_rows(*factor, np.ascontiguousarray(rhs.T))
 
 
 def solve_active_set(p: Problem, factor=None, guess_lo: np.ndarray | None = None,
@@ -192,8 +194,8 @@ def solve_active_set(p: Problem, factor=None, guess_lo: np.ndarray | None = None
     if factor is None:
         return Solution(None, False, _STATUS[FAILED], 0.0), at_lo, at_hi
     c = np.ascontiguousarray
-    x, code, at_lo, at_hi = _solve(factor, c(p.g, dtype=float), c(p.A, dtype=float), c(p.b, dtype=float),
-                                   c(p.C, dtype=float), c(p.l, dtype=float), c(p.u, dtype=float),
-                                   at_lo, at_hi, max_iter, tol, eq_tol)
+    x, code, at_lo, at_hi = _solve(factor[0], factor[1], c(p.g, dtype=float), c(p.A, dtype=float),
+                                   c(p.b, dtype=float), c(p.C, dtype=float), c(p.l, dtype=float),
+                                   c(p.u, dtype=float), at_lo, at_hi, max_iter, tol, eq_tol)
     ms = (time.perf_counter() - t0) * 1e3
     return Solution(x if code == SOLVED else None, code == SOLVED, _STATUS[code], ms), at_lo, at_hi

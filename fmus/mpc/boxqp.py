@@ -36,6 +36,14 @@ def free_factor(H, free_mask):
 
 
 @kernel
+def _shifted(active):
+    """The active set one sample earlier, the last sample repeated."""
+    out = active.copy()
+    out[:-1] = active[1:]
+    return out
+
+
+@kernel
 def _solve(H, g, l, u, at_lo, factor, max_iter, tol):
     """The pivoting loop; factor: the Cholesky factor of H on the free set of the guess at_lo.
     Returns (x, solved, at_lo, factor of the final free set, whether that factor is new)."""
@@ -58,7 +66,7 @@ def _solve(H, g, l, u, at_lo, factor, max_iter, tol):
             if it > 0:   # the free set moved: a principal block of a positive definite Hessian
                 L = np.linalg.cholesky(_free_hessian(H, free))
                 new = True
-            x[free] = cho_solve(L, rhs[free])
+            x[free] = cho_solve(L, np.zeros(free.shape[0], np.int64), rhs[free])
         grad = H @ x + g
         done = True
         for i in range(n):
@@ -103,15 +111,19 @@ def _keep(H: np.ndarray, free: np.ndarray, factor: np.ndarray) -> None:
 
 
 def solve_box_qp(p: Problem, active_lo: np.ndarray | None = None, max_iter: int = 50,
-                 tol: float = 1e-10) -> tuple[Solution, np.ndarray]:
+                 tol: float = 1e-10, shift_guess: bool = False) -> tuple[Solution, np.ndarray]:
     """Solve p (its C must be the identity). active_lo: a guess of the variables at their lower
-    bound (e.g. the previous tick's). Returns the solution and the final lower-active set."""
+    bound (e.g. the previous tick's; shift_guess: moved one sample earlier first). Returns the
+    solution and the final lower-active set."""
     t0 = time.perf_counter()
     n = p.H.shape[0]
     c = np.ascontiguousarray
     H, g, l, u = c(p.H, dtype=float), c(p.g, dtype=float), c(p.l, dtype=float), c(p.u, dtype=float)
     pinned = l >= u
-    guess = np.zeros(n, bool) if active_lo is None else np.asarray(active_lo, dtype=bool) & ~pinned
+    if active_lo is None:
+        guess = np.zeros(n, bool)
+    else:
+        guess = (_shifted(active_lo) if shift_guess else np.asarray(active_lo, dtype=bool)) & ~pinned
     try:
         factor = _cached_factor(p.H, ~(pinned | guess))
         x, ok, at_lo, final, new = _solve(H, g, l, u, guess, factor, max_iter, tol)

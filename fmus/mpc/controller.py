@@ -17,7 +17,7 @@ from .timeline import FLIGHT, PHASE_NAMES, sample_plan
 from .vertical import VerticalModel, build_qp_z, vertical_prediction
 
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class ComState:
     """CoM state at t_k, world frame."""
 
@@ -25,7 +25,7 @@ class ComState:
     velocity_mps: np.ndarray  # (3,)
 
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class MpcOutput:
     """Everything one tick produces. CoM values are the prediction at t_{k+1} = t_k + delta."""
 
@@ -100,8 +100,8 @@ class IsMpc:
         zp = build_qp_z(self.vmodel, tl, pos[2], vel[2], f_prev)
         zsol = None
         if p.solver == "proxqp":   # default path: the exact box solver, ProxQP if it does not converge
-            guess = None if st.z_active_lo is None else np.append(st.z_active_lo[1:], st.z_active_lo[-1])
-            zsol, st.z_active_lo = solve_box_qp(zp, guess)
+            # last tick's lower-active samples, one sample earlier
+            zsol, st.z_active_lo = solve_box_qp(zp, st.z_active_lo, shift_guess=True)
         if zsol is None or not zsol.found:
             zsol = self._z_backend.solve(zp)
         if zsol.found:
@@ -136,22 +136,23 @@ class IsMpc:
 
         fv = hp.fvars
         steps = tl.footsteps
+        win = tl.window
         feet = np.empty((len(fv.indices), 4))
         feet[:, :2] = fv.xy_m
-        for n_j, (j, slot) in enumerate(zip(fv.indices.tolist(), fv.var_slot.tolist())):
-            f = steps[j]
-            feet[n_j, 2], feet[n_j, 3] = f.z_m, f.yaw_rad
-            if slot >= 0:
-                fx, fy = float(x_sol[C + slot]), float(x_sol[n1 + C + slot])
-                feet[n_j, 0], feet[n_j, 1] = fx, fy
-                st.adapted_xy[f.start_s] = (fx, fy)
+        feet[:, 2] = win.z[fv.indices]
+        feet[:, 3] = win.yaw_plan[fv.indices]
+        for n_j in np.flatnonzero(fv.var_slot >= 0).tolist():
+            slot = int(fv.var_slot[n_j])
+            fx, fy = float(x_sol[C + slot]), float(x_sol[n1 + C + slot])
+            feet[n_j, 0], feet[n_j, 1] = fx, fy
+            st.adapted_xy[steps[int(fv.indices[n_j])].start_s] = (fx, fy)
         if len(st.adapted_xy) > 64:   # forget footsteps long behind
             for key in [k for k in st.adapted_xy if k < t_s - 10.0]:
                 del st.adapted_xy[key]
         zmp_pred = np.empty((C, 2))
         zmp_pred[:, 0] = x_sol[:C]
         zmp_pred[:, 1] = x_sol[n1:n1 + C]
-        zmp_pred[tl.phase[:C] == FLIGHT] = np.nan
+        zmp_pred[tl.flight[:C]] = np.nan
 
         st.f_prev_N = float(w[0] * m * g)
         st.zmp_prev_xy = np.array([zx, zy]) if support0 else None

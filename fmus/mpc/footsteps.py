@@ -20,7 +20,7 @@ from .timeline import SIDE_BOTH, SIDE_LEFT, Timeline
 _EPS_S = 1e-9
 
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class FootstepVars:
     """Which plan footsteps the QP may move, and their fixed or candidate positions."""
 
@@ -31,7 +31,7 @@ class FootstepVars:
     next_index: int           # first footstep that has not touched the ground
 
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class FootstepRows:
     """Bounds (lb, ub) of the 2F footstep coordinates [x_f, y_f] and the 2F kinematic rows as
     (row, column, value) entries over the 2 (C + F) variables of QP-xy, with bounds (lk, uk)."""
@@ -83,12 +83,12 @@ def _footstep_terms(j_lo, j_hi, t_k_s, F, C, w_start, w_ss, w_run, w_side, w_x, 
         else:
             xy[n, 0], xy[n, 1] = w_x[j], w_y[j]
     n1 = C + F
-    lb = np.full(2 * F, -INF)
-    ub = np.full(2 * F, INF)
-    lk = np.full(2 * F, -INF)
-    uk = np.full(2 * F, INF)
-    rows = np.empty(8 * F, np.int64)
-    cols = np.empty(8 * F, np.int64)
+    bounds = np.empty((4, 2 * F))   # lb, ub, lk, uk (packed: each array returned costs ~1 us)
+    lb, ub, lk, uk = bounds[0], bounds[1], bounds[2], bounds[3]
+    lb[:] = lk[:] = -INF
+    ub[:] = uk[:] = INF
+    entries = np.empty((2, 8 * F), np.int64)
+    rows, cols = entries[0], entries[1]
     vals = np.empty(8 * F)
     e = 0
     for n in range(J):
@@ -130,7 +130,7 @@ def _footstep_terms(j_lo, j_hi, t_k_s, F, C, w_start, w_ss, w_run, w_side, w_x, 
                 const = ax * xy[n - 1, 0] + ay * xy[n - 1, 1]
             lk[r] = center - hw + const
             uk[r] = center + hw + const
-    return nxt, slot, xy, lb, ub, rows[:e].copy(), cols[:e].copy(), vals[:e].copy(), lk, uk
+    return nxt, slot, xy, bounds, entries[:, :e].copy(), vals[:e].copy()
 
 
 def footstep_terms(params: MpcParams, tl: Timeline, t_k_s: float,
@@ -153,11 +153,11 @@ def footstep_terms(params: MpcParams, tl: Timeline, t_k_s: float,
                 landed[n] = True
                 at[n] = hit
     swing = np.zeros(2) if swing_foot_xy is None else np.asarray(swing_foot_xy, dtype=float)[:2]
-    nxt, slot, xy, lb, ub, kr, kc, kv, lk, uk = _footstep_terms(
+    nxt, slot, xy, bounds, entries, kv = _footstep_terms(
         j_lo, j_hi, float(t_k_s), params.max_footsteps, params.C, w.start, w.ss, w.run, w.side,
         w.x, w.y, w.z, w.yaw_plan, w.region, landed, at, swing, swing_foot_xy is not None,
         params.delta_s, params.swing_speed_max_mps, params.footstep_adaptation, params.kin_sigma,
         params.kin_max_step_height_m, params.kin_box_x_m, params.kin_box_y_m,
         params.lateral_displacement_m)
     fv = FootstepVars(indices=np.arange(j_lo, j_hi + 1), var_slot=slot, xy_m=xy, next_index=int(nxt))
-    return fv, FootstepRows(lb, ub, kr, kc, kv, lk, uk)
+    return fv, FootstepRows(bounds[0], bounds[1], entries[0], entries[1], kv, bounds[2], bounds[3])

@@ -21,7 +21,7 @@ from .params import MpcParams
 from .qp import INF, Problem
 from .timeline import Timeline
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class HorizontalProblem:
     problem: Problem | None                    # the coupled QP-xy (some orientation non-zero)
     axes: tuple[Problem, Problem] | None       # QP-x and QP-y when no row couples the axes

@@ -24,7 +24,7 @@ PHASE_NAMES = ("single", "double", "flight")
 _EPS_S = 1e-9
 
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class Timeline:
     """The plan sampled at t_k + i delta, i = 0..P (arrays of length P + 1)."""
 

@@ -20,7 +20,7 @@ from .qp import INF, Problem
 from .timeline import Timeline
 
 
-@dataclass(frozen=True)
+@dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class VerticalPrediction:
     """Result of QP-z over the control horizon."""
 
