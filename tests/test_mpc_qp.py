@@ -134,3 +134,35 @@ def test_active_set_solver_is_exact_or_reports_failure():
             np.testing.assert_allclose(prob.A @ ours.x, prob.b, atol=1e-8)
     assert solved >= 0.9 * len(problems)
     assert with_active_rows >= 5
+
+
+def _arrow_matrix(rng, C=70, F=4):
+    """QP-xy's Hessian shape: tridiagonal over C ZMP samples, F dense footstep rows and columns."""
+    n = C + F
+    H = np.zeros((n, n))
+    H[np.arange(C), np.arange(C)] = 2.0 + rng.uniform(0, 4, C)
+    off = -rng.uniform(0, 1, C - 1)
+    H[np.arange(1, C), np.arange(C - 1)] = H[np.arange(C - 1), np.arange(1, C)] = off
+    W = rng.uniform(0, 1, (C, F)) * (rng.uniform(size=(C, 1)) < 0.5)
+    H[:C, C:], H[C:, :C] = -W, -W.T
+    H[C:, C:] = W.T @ W + np.diag(rng.uniform(1, 2e4, F))
+    return H
+
+
+def test_envelope_cholesky_equals_the_dense_factor_and_rejects_indefinite_matrices():
+    """The active-set solver's factor (computed on each row's envelope only) is numpy's dense
+    Cholesky factor, its solves invert H, for QP-xy's arrow-shaped Hessian and a dense one;
+    a matrix with a negative eigenvalue is reported, not factored."""
+    from ismpc.fmus.mpc.activeset import factor_hessian, factor_solve
+
+    rng = np.random.default_rng(5)
+    M = rng.normal(size=(30, 30))
+    for H in (_arrow_matrix(rng), M @ M.T + np.eye(30)):
+        L, first = factor_hessian(H)
+        np.testing.assert_allclose(L, np.linalg.cholesky(H), atol=1e-10)
+        r = rng.normal(size=(H.shape[0], 3))
+        np.testing.assert_allclose(H @ factor_solve((L, first), r), r, atol=1e-9)
+        np.testing.assert_allclose(H @ factor_solve((L, first), r[:, 0]), r[:, 0], atol=1e-9)
+    indefinite = _arrow_matrix(rng)
+    indefinite[5, 5] = -1.0
+    assert factor_hessian(indefinite) is None
