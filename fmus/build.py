@@ -107,7 +107,10 @@ def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
         return _build(kind, out_dir)
     kept = fmu_cache_dir() / _cache_key(kind) / f"{kind}.fmu"
     if not kept.is_file():
-        kept.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            kept.parent.mkdir(parents=True, exist_ok=True)
+        except OSError:      # no writable cache folder: build in place
+            return _build(kind, out_dir)
         with tempfile.TemporaryDirectory(prefix=f".{kind}_", dir=kept.parent.parent) as tmp:
             os.replace(_build(kind, Path(tmp)), kept)   # atomic: parallel builds keep one
     dest = out_dir / f"{kind}.fmu"

@@ -95,3 +95,20 @@ def test_cli_build_fmus_prints_the_written_files(tmp_path, capsys):
     assert printed == [str(tmp_path / "planner.fmu")]
     assert validate_fmu(printed[0]) == []
     assert set(FMUS) == set(KINDS)
+
+
+def test_built_fmus_are_kept_per_source_hash_and_copied(tmp_path, monkeypatch):
+    """build_fmu keeps the FMU it built under $ISMPC_CACHE_DIR/fmus/<bundle name>-.../ and
+    hands out copies of it; the bundle name is a hash of the bundled sources, so a change of
+    them builds anew. cache=False builds in place without touching the kept one."""
+    from ismpc.fmus.build import FMUS, build_fmu, fmu_cache_dir
+    from ismpc.fmus.fmi_bundle import bundle_name
+
+    monkeypatch.setenv("ISMPC_CACHE_DIR", str(tmp_path / "cache"))
+    first = build_fmu("planner", tmp_path / "a")
+    kept = list(fmu_cache_dir().glob("*/planner.fmu"))
+    assert len(kept) == 1 and kept[0].parent.name.startswith(bundle_name(FMUS["planner"][0]))
+    second = build_fmu("planner", tmp_path / "b")
+    assert first.read_bytes() == second.read_bytes() == kept[0].read_bytes()
+    fresh = build_fmu("planner", tmp_path / "c", cache=False)
+    assert validate_fmu(str(fresh)) == [] and list(fmu_cache_dir().glob("*/planner.fmu")) == kept
