@@ -66,6 +66,25 @@ def test_a_running_takeoff_leaves_the_ground_with_the_body_and_lands_at_rest():
         plan_swing(LIFTOFF, level, 0.0, 0.6, APEX_M, liftoff_velocity_z_mps=-0.1)
 
 
+def test_a_running_landing_reaches_the_ground_falling_with_the_body_also_after_a_retarget():
+    level = FootPose(0.6, -0.09, 0.0)
+    swing = plan_swing(LIFTOFF, level, 0.0, 0.6, APEX_M, liftoff_velocity_z_mps=0.65,
+                       landing_velocity_z_mps=-0.65)
+    end = swing.sample(0.6 - 1e-9)
+    assert np.allclose(end.pose.as_array(), level.as_array(), atol=1e-6)
+    assert end.velocity == pytest.approx([0.0, 0.0, -0.65, 0.0, 0.0], abs=1e-6)
+    assert end.acceleration[2] == pytest.approx(0.0, abs=1e-4)
+    z = np.array([swing.sample(t).pose.z_m for t in _times(0.0, 0.6)])
+    assert z.min() >= -1e-12 and z.max() < APEX_M + 0.005   # never below the ground, nor far above the apex
+    # the footstep moves during the descent (footstep adaptation): the landing velocity is kept
+    moved = retarget_swing(swing, 0.45, FootPose(0.65, -0.08, 0.0))
+    end = moved.sample(0.6 - 1e-9)
+    assert np.allclose(end.pose.as_array(), [0.65, -0.08, 0.0, 0.0, 0.0], atol=1e-6)
+    assert end.velocity[2] == pytest.approx(-0.65, abs=1e-6)
+    with pytest.raises(PlanError, match="away from the ground"):
+        plan_swing(LIFTOFF, level, 0.0, 0.6, APEX_M, landing_velocity_z_mps=0.1)
+
+
 def test_swing_is_c2_inside_and_matches_its_own_derivatives():
     swing = _swing()
     t = _times(1.0, 1.6)

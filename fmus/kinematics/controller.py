@@ -255,10 +255,12 @@ class KinematicController:
                     liftoff_s = wanted.liftoff_s if t_s - wanted.liftoff_s <= self.delta_s else t_s
                     liftoff_s = min(liftoff_s, t_s)
                     start = foot.pose if foot.lifted is None else foot.lifted
-                    # a running take-off (the flight begins): the foot leaves the ground with the body
+                    # a running take-off (the flight begins): the foot leaves the ground with the body,
+                    # and lands, after the next flight, falling as the body then does (a flight
+                    # that ends as high as it began: its vertical velocity mirrored)
                     rise_mps = max(0.0, float(com_ref_velocity_mps[2])) if schedule.phase == "flight" else 0.0
                     foot.swing = plan_swing(start, target, liftoff_s, wanted.touchdown_s, self.swing_height_m,
-                                            self.clearance, rise_mps)
+                                            self.clearance, rise_mps, -rise_mps)
                     foot.on_ground, foot.lifted = False, None
                 elif foot.swing.target != target or abs(foot.swing.touchdown_s - wanted.touchdown_s) > 1e-9:
                     foot.swing = retarget_swing(foot.swing, t_s, target, wanted.touchdown_s)

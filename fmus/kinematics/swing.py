@@ -9,9 +9,10 @@ x, y, yaw and slope follow one quintic each from the lift-off state to the targe
 with zero velocity and acceleration at touchdown. z follows two quintics joined at
 the apex, max(z_liftoff, z_target) + apex_height_m, reached halfway through the
 swing with zero vertical velocity and acceleration; a foot lifting off at rest
-therefore never rises above the apex, and every foot lands with zero vertical
-velocity and acceleration. A running take-off leaves the ground moving up with the
-body (see plan_swing); its rise may then pass the apex by a few millimetres.
+therefore never rises above the apex, and lands with zero vertical velocity and
+acceleration. A running take-off leaves the ground moving up with the body and
+lands moving down with it (see plan_swing); its rise may then pass the apex by a
+few millimetres, and its descent start by rising a millimetre or two past it.
 
 When the target moves during the swing (footstep adaptation), ``retarget_swing``
 re-plans every polynomial from the current position, velocity and acceleration
@@ -148,6 +149,7 @@ class SwingTrajectory:
     move_start_s: float = -math.inf   # horizontal motion window (see the module docstring)
     move_end_s: float = math.inf
     clearance: SoleClearance | None = None
+    landing_velocity_z_mps: float = 0.0   # vertical velocity at touchdown (<= 0; 0: at rest)
 
     def sample(self, t_s: float) -> SwingSample:
         """Pose, velocity and acceleration at t_s (held at the ends outside the swing)."""
@@ -168,7 +170,7 @@ def _unwrap_near(angle_rad: float, reference_rad: float) -> float:
 
 def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_s: float,
                apex_height_m: float, clearance: SoleClearance | None = None,
-               liftoff_velocity_z_mps: float = 0.0) -> SwingTrajectory:
+               liftoff_velocity_z_mps: float = 0.0, landing_velocity_z_mps: float = 0.0) -> SwingTrajectory:
     """Swing from a foot on the ground at liftoff_s to target at touchdown_s (clearance: the
     terrain under the sole, to pass risers; None: level ground assumed).
 
@@ -176,9 +178,18 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
     walking step): it starts at rest. A running take-off gives the body's vertical velocity,
     so that the leg stops extending when the flight begins instead of pressing the sole on
     along the ground (a quintic from rest leaves a 0.06 m apex swing 2 mm above the ground
-    50 ms after lift-off)."""
+    50 ms after lift-off).
+
+    landing_velocity_z_mps (<= 0): the vertical velocity the foot reaches the ground with; 0:
+    at rest. A running step lands with the body's (falling) vertical velocity, so that the
+    leg does not shorten in the air at the end of the flight: a sole coming to rest while the
+    body falls at 0.7 m/s swings the legs' pitch angular momentum (about the CoM) by about
+    3 kg m^2/s in a flight, which no force can give a body in the air: the whole robot
+    pitches forward instead and lands on its toes."""
     if liftoff_velocity_z_mps < 0.0:
         raise PlanError(f"lift-off velocity {liftoff_velocity_z_mps} m/s points into the ground: give >= 0")
+    if landing_velocity_z_mps > 0.0:
+        raise PlanError(f"landing velocity {landing_velocity_z_mps} m/s points away from the ground: give <= 0")
     if not touchdown_s >= liftoff_s:
         raise PlanError(f"swing touchdown at {touchdown_s:.4f} s precedes lift-off at {liftoff_s:.4f} s: "
                         "the plan's step timing must increase")
@@ -191,6 +202,7 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
         apex_height_m=apex_height_m, liftoff_z_m=liftoff.z_m, apex_z_m=liftoff.z_m, target=liftoff,
         axes=(), rise=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
         fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)), clearance=clearance,
+        landing_velocity_z_mps=landing_velocity_z_mps,
     )
     best = _replan(trajectory, liftoff_s, liftoff.as_array(), start_velocity, rest, target, touchdown_s,
                    liftoff.z_m)
@@ -227,16 +239,17 @@ def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity:
     # correction, so it cannot overshoot, and the clearance planned at lift-off is kept.
     apex_z_m = max(apex_z_m, trajectory.apex_z_m, pose[2])
     z_state = (pose[2], velocity[2], acceleration[2])
+    landing = (goal[2], trajectory.landing_velocity_z_mps, 0.0)
     apex_s = trajectory.apex_s
     if not t_s < apex_s < touchdown_s:
         # apex already passed (or pushed past the new touchdown): only the descent is left
         apex_s = t_s if t_s >= trajectory.apex_s else 0.5 * (t_s + touchdown_s)
     if apex_s > t_s:
         rise = quintic(t_s, apex_s, z_state, (apex_z_m, 0, 0))
-        fall = quintic(apex_s, touchdown_s, (apex_z_m, 0, 0), (goal[2], 0, 0))
+        fall = quintic(apex_s, touchdown_s, (apex_z_m, 0, 0), landing)
     else:
         rise = quintic(t_s, t_s, (0, 0, 0), (pose[2], 0, 0))
-        fall = quintic(t_s, touchdown_s, z_state, (goal[2], 0, 0))
+        fall = quintic(t_s, touchdown_s, z_state, landing)
     move_start_s, move_end_s = t_s, touchdown_s
     if trajectory.clearance is not None:
         def z_at(times: np.ndarray) -> np.ndarray:
