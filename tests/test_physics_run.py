@@ -43,8 +43,6 @@ def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
 
 
 RUN_PUSH = RUN_FLAT.with_name("run_push.yaml")
-
-
 FRICTIONS = (0.98, 0.99, 1.0, 1.01, 1.02)
 
 
