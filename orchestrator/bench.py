@@ -159,7 +159,7 @@ def format_report(report: dict) -> str:
     blas = m.get("blas_threads", {})
     out = [f"machine: {m.get('cpu_model', '?')}, {m.get('cores', '?')} cores, load "
            f"{m.get('load_average_1_5_15')}, Python {m.get('python')}, numpy {pk.get('numpy', '?')}, "
-           f"proxsuite {pk.get('proxsuite', '?')}; BLAS threads: {blas.get('threads')} "
+           f"numba {pk.get('numba', '?')}, proxsuite {pk.get('proxsuite', '?')}; BLAS threads: {blas.get('threads')} "
            f"({blas.get('method', '?')})",
            "times per tick in ms: wall clock (perf_counter), which includes preemption on a busy "
            "machine; cpu_*: process CPU time; x_under: delta / median"]

@@ -6,7 +6,7 @@ import platform
 import sys
 from importlib import metadata
 
-_PACKAGES = ("numpy", "scipy", "proxsuite", "qpsolvers", "daqp", "quadprog", "clarabel", "fmpy",
+_PACKAGES = ("numpy", "scipy", "numba", "proxsuite", "qpsolvers", "daqp", "quadprog", "clarabel", "fmpy",
              "pythonfmu", "threadpoolctl")
 
 
