@@ -106,7 +106,7 @@ def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
     if not cache:
         return _build(kind, out_dir)
     kept = fmu_cache_dir() / _cache_key(kind) / f"{kind}.fmu"
-    if not kept.is_file():
+    if not (kept.is_file() and _complete(kept)):
         try:
             kept.parent.mkdir(parents=True, exist_ok=True)
         except OSError:      # no writable cache folder: build in place
@@ -118,9 +118,33 @@ def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
     return dest
 
 
-def _build(kind: str, out_dir: Path) -> Path:
-    from pythonfmu.builder import FmuBuilder
+def _complete(fmu: Path) -> bool:
+    """Whether fmu holds a model description, a Linux binary and pythonfmu's own modules."""
+    try:
+        with zipfile.ZipFile(fmu) as z:
+            names = set(z.namelist())
+    except (OSError, zipfile.BadZipFile):
+        return False
+    return ("modelDescription.xml" in names and "resources/pythonfmu/fmi2slave.py" in names
+            and any(n.startswith("binaries/linux64/") and n.endswith(".so") for n in names))
 
+
+def _fmu_builder():
+    """pythonfmu's FmuBuilder, taking its binaries and modules from the installed package. A
+    process that has loaded a pythonfmu FMU imports pythonfmu from that FMU's resources, whose
+    copy has no binaries (and is deleted with the unpacked FMU): built from there an FMU would
+    lack them."""
+    from importlib import metadata
+
+    import pythonfmu.builder as builder
+
+    if not (Path(builder.HERE) / "resources" / "binaries").is_dir():
+        builder.HERE = Path(metadata.distribution("pythonfmu").locate_file("pythonfmu"))
+    return builder.FmuBuilder
+
+
+def _build(kind: str, out_dir: Path) -> Path:
+    FmuBuilder = _fmu_builder()
     bundle, _ = FMUS[kind]
     name = bundle_name(bundle)
     with tempfile.TemporaryDirectory(prefix=f"ismpc_fmu_{kind}_") as tmp:
@@ -143,6 +167,9 @@ def _build(kind: str, out_dir: Path) -> Path:
                         or m == slave.stem]:
                 del sys.modules[mod]
     fix_fmu(fmu, variable_table(kind))
+    if not _complete(fmu):
+        raise ConfigError(f"the built {fmu} lacks its binary or pythonfmu's modules: is pythonfmu "
+                          f"installed with its resources?")
     return fmu
 
 

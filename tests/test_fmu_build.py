@@ -112,3 +112,31 @@ def test_built_fmus_are_kept_per_source_hash_and_copied(tmp_path, monkeypatch):
     assert first.read_bytes() == second.read_bytes() == kept[0].read_bytes()
     fresh = build_fmu("planner", tmp_path / "c", cache=False)
     assert validate_fmu(str(fresh)) == [] and list(fmu_cache_dir().glob("*/planner.fmu")) == kept
+
+
+_BUILD_AFTER_LOAD = r"""
+import sys, zipfile
+from pathlib import Path
+import fmpy
+fmpy.simulate_fmu(sys.argv[1], step_size=0.01, stop_time=0.02)
+import pythonfmu
+assert "/resources/pythonfmu/" in pythonfmu.__file__, pythonfmu.__file__   # the FMU's own copy
+from ismpc.fmus.build import build_fmu
+fmu = build_fmu("kinematics", Path(sys.argv[2]), cache=False)
+print("\n".join(zipfile.ZipFile(fmu).namelist()))
+"""
+
+
+def test_an_fmu_built_after_loading_one_has_its_binaries(fmu_dir, tmp_path):
+    """A process that ran an FMU has pythonfmu imported from that FMU's resources (a copy
+    without binaries, deleted with the unpacked FMU); an FMU it builds still carries its
+    binary and pythonfmu's modules (they are taken from the installed pythonfmu)."""
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-c", _BUILD_AFTER_LOAD, str(fmu_dir / "planner.fmu"),
+                           str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    names = proc.stdout.split()
+    assert "binaries/linux64/IsmpcKinematics.so" in names
+    assert "resources/pythonfmu/fmi2slave.py" in names
