@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..fmus.kinematics.controller import KinematicController, PhaseInfo
+from ..fmus.kinematics.stabiliser import SupportFeedback
 from ..fmus.mpc import MpcOutput, VhipPlant
 from ..fmus.mpc.model_plant import FALL_DISTANCE_M
 from .config import RunConfig
@@ -134,11 +135,19 @@ class PybulletPhysicsPlant:
         else:
             side = out.support_side if out.support_side in ("left", "right", "both") else "both"
             self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan, nxt,
-                                         PhaseInfo(out.phase, side, out.phase_time_left_s))
+                                         PhaseInfo(out.phase, side, out.phase_time_left_s),
+                                         self._feedback(out))
             self.joint_targets = self.kin_out.joint_positions_rad
         self.sim.step(self.cfg.mpc.delta_s, self.joint_targets)
         self._last = self.sim.measure()
         self.t_s = t_next
+
+    def _feedback(self, out: MpcOutput) -> SupportFeedback:
+        """The measurement at out.t_s beside the MPC's CoM and ZMP at that instant (its output
+        CoM is the prediction one period later)."""
+        m, delta = self._last, self.cfg.mpc.delta_s
+        return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
+                               out.com_position_m - delta * out.com_velocity_mps)
 
     def close(self) -> None:
         self.sim.close()

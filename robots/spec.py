@@ -40,6 +40,7 @@ class RobotSpec:
     joint_names: tuple[str, ...]          # actuated joints in URDF order
     crouch: dict[str, float] = field(default_factory=dict)   # CROUCH_KEYS (kinematics in a crouch); {}: none
     arm_swing: dict[str, Any] | None = None   # ismpc.fmus.kinematics.arm_swing.ArmSwing fields; None: none
+    run_stabiliser: dict[str, float] | None = None   # ismpc.fmus.kinematics.stabiliser.RunStabiliser fields
 
     def mpc_params(self):
         """The MPC parameters as an MpcParams (ConfigError if a field is unknown)."""
@@ -119,7 +120,14 @@ def load_robot(name: str) -> RobotSpec:
         head_height_m=float(_require(data, "head_height_m", where)),
         mpc=mpc, planner=planner, joint_names=joint_names, crouch=crouch,
         arm_swing=_arm_swing(data, joint_names, where),
+        run_stabiliser=_run_stabiliser(data),
     )
+
+
+def _run_stabiliser(data: dict) -> dict[str, float] | None:
+    """The optional run_stabiliser mapping of robot.yaml (RunStabiliser fields, floats)."""
+    stab = data.get("run_stabiliser")
+    return None if stab is None else {key: float(value) for key, value in stab.items()}
 
 
 def _arm_swing(data: dict, joint_names: tuple[str, ...], where: str) -> dict[str, Any] | None:

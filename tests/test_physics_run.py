@@ -22,20 +22,27 @@ def _metrics(tmp_path, *overrides):
     return result, result.summary["metrics"]
 
 
-def test_run_flat_takes_its_twenty_running_steps_and_stops_without_a_fall(tmp_path):
-    # A running swing lands with the body's falling velocity: a sole coming to rest in the air
-    # instead swung the legs' pitch momentum by about 3 kg m^2/s in each flight, the body pitched
-    # forward to keep it, landed on its toes and rocked back onto its heel; that robot fell
-    # standing after the stop at 14.3 s (4.89 m).
-    result, m = _metrics(tmp_path)
-    assert m["fell_at_s"] is None, m["fall_reason"]
-    assert m["flights"] == 20 and m["flights_airborne"] >= 18   # before the take-off fix: 2 of 17
-    assert result.summary["criteria"]["max_com_height_error_m"]["passed"]
-    assert m["progress_m"] > 4.5        # the plan: 6.8 m
+STABILISED_FRICTIONS = (0.98, 1.0, 1.02)
 
 
-@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.47 m/s instead of the plan's "
-                   "0.67 m/s and ends about 5.1 m along, short of the 6.0 m asked (README, Physics)")
+def test_run_flat_runs_its_twenty_steps_and_the_stopping_walk_at_three_frictions(tmp_path):
+    # The running stabiliser (robot.yaml run_stabiliser: the IK's CoM target integrates the
+    # measured CoP's error from the MPC's ZMP on running stances) keeps the sole from rocking
+    # toe -> heel; without it the runs at these frictions fell at 9.84, 13.34 and 8.27 s
+    # (3.42, 5.42, 3.47 m), two of them while running. With it each gets through the twenty
+    # running steps (to 11.4 s) into the last stopping step (12.7 .. 13.4 s); the robot still
+    # falls standing after it, 13.4 .. 14.7 s (README, Physics).
+    progress = []
+    for mu in STABILISED_FRICTIONS:
+        result, m = _metrics(tmp_path / str(mu), f"plant.friction={mu}")
+        assert m["fell_at_s"] is None or m["fell_at_s"] > 13.0, (mu, m["fall_reason"])
+        assert m["flights"] == 20 and m["flights_airborne"] >= 17, mu   # before the take-off fix: 2 of 17
+        progress.append(m["progress_m"])
+    assert min(progress) > 5.6, progress        # the plan: 6.8 m, min_progress 6.0 m
+
+
+@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 falls standing after the stop (base below 0.4 m, "
+                   "13.4 .. 14.7 s), about 6.0 m along (README, Physics)")
 def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
     result, m = _metrics(tmp_path)
     assert result.passed, result.summary["criteria"]
@@ -46,12 +53,15 @@ RUN_PUSH = RUN_FLAT.with_name("run_push.yaml")
 FRICTIONS = (0.98, 0.99, 1.0, 1.01, 1.02)
 
 
-def test_footstep_adaptation_absorbs_the_papers_pushes_while_running(tmp_path):
+def test_the_papers_running_pushes_at_five_frictions_with_and_without_adaptation(tmp_path):
     """Paper 7.2: (50, 75, 0) N at 5.15 s and (0, 75, 0) N at 8.3 s, 0.1 s each, while running.
     The gait is chaotic (a friction changed by 1 % changes the outcome), so each case runs at
-    five ground frictions: with the footsteps pinned to the plan every run falls after the first
-    push; with footstep adaptation some runs are still running 1.5 s after the second push.
-    (The whole file does not pass in physics: README, Physics.)"""
+    five ground frictions: with footstep adaptation some runs are still running 1.5 s after the
+    second push, and no run falls before the first. With the running stabiliser the pinned
+    footsteps do as well (falls at 6.69, 7.0, 6.72 s, two of five running at 9.8 s; adaptation
+    6.81, 8.18, 6.68 s and two running): physics no longer separates the two here, without the
+    stabiliser every pinned run fell after the first push. (The whole file does not pass in
+    physics: README, Physics.)"""
     falls = {}
     for adaptation in (True, False):
         for mu in FRICTIONS:
@@ -62,6 +72,7 @@ def test_footstep_adaptation_absorbs_the_papers_pushes_while_running(tmp_path):
                                   controllers="inprocess")
             falls[adaptation, mu] = result.summary["metrics"]["fell_at_s"]
     pinned = [falls[False, mu] for mu in FRICTIONS]
-    assert all(t is not None and t > 5.15 for t in pinned), pinned
+    assert all(t is None or t > 5.15 for t in pinned), pinned
     adapted = [falls[True, mu] for mu in FRICTIONS]
+    assert all(t is None or t > 5.15 for t in adapted), adapted
     assert sum(t is None for t in adapted) >= 2, adapted

@@ -27,6 +27,7 @@ from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
+from ismpc.fmus.kinematics.stabiliser import RunStabiliser, SupportFeedback
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
 from ismpc.fmus.kinematics.toe_off import crouched, heel_lift_motion, heel_lift_start_s, steps_down
 
@@ -57,6 +58,7 @@ class ControllerState:
     q: np.ndarray
     feet: dict[str, FootState] = field(default_factory=dict)
     lean_rad: float = 0.0               # forward lean of the chest (crouch) given to the IK last tick
+    com_offset_m: np.ndarray = field(default_factory=lambda: np.zeros(2))   # stabiliser's CoM shift
 
 
 @dataclass(frozen=True)
@@ -131,7 +133,7 @@ class KinematicController:
                  tolerance_m: float = 1e-5, waist_frame: str | None = None,
                  clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None,
                  crouch_lean: CrouchLean | None = None, crouch_heel_lift_below_m: float | None = None,
-                 arm_swing: ArmSwing | None = None) -> None:
+                 arm_swing: ArmSwing | None = None, stabiliser: RunStabiliser | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -147,6 +149,7 @@ class KinematicController:
         self.crouch_lean = crouch_lean
         self.crouch_heel_lift_below_m = crouch_heel_lift_below_m
         self.arm_swing = arm_swing
+        self.stabiliser = stabiliser
         self._arm_joints = () if arm_swing is None else tuple(
             self.ik.joint_names.index(n) for n in (arm_swing.left_joint, arm_swing.right_joint))
         self.iterations_per_tick = iterations_per_tick
@@ -168,6 +171,8 @@ class KinematicController:
             kwargs.setdefault("crouch_heel_lift_below_m", spec.crouch["heel_lift_below_m"])
         if spec.arm_swing is not None:
             kwargs.setdefault("arm_swing", ArmSwing(**spec.arm_swing))
+        if spec.run_stabiliser is not None:
+            kwargs.setdefault("stabiliser", RunStabiliser(**spec.run_stabiliser))
         if terrain is not None:
             kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
             kwargs.setdefault("toe_off_foot_length_m", spec.foot_length_m)
@@ -229,11 +234,14 @@ class KinematicController:
 
     # step ----------------------------------------------------------------------------
     def step(self, t_s: float, com_ref_position_m: np.ndarray, com_ref_velocity_mps: np.ndarray, plan: Plan,
-             next_footstep: FootPose | tuple | None = None, phase: PhaseInfo | None = None) -> ControllerOutput:
+             next_footstep: FootPose | tuple | None = None, phase: PhaseInfo | None = None,
+             feedback: SupportFeedback | None = None) -> ControllerOutput:
         """Joint targets at t_s for the CoM reference (m, m/s) and the plan.
 
         next_footstep: the MPC's adapted landing footstep (x, y, z, yaw, slope) of the step
-        after the current one; None uses the plan's.
+        after the current one; None uses the plan's. feedback: the plant's measurement at the
+        previous tick, for the running stabiliser (ignored without one, or off running single
+        supports).
         """
         if self.state is None:
             raise ConfigError("KinematicController.step called before reset(): reset it on the robot's feet")
@@ -285,7 +293,10 @@ class KinematicController:
         lean_rad = self.state.lean_rad + min(max(lean_target_rad - self.state.lean_rad, -max_change_rad),
                                              max_change_rad)
         self.state.lean_rad = lean_rad
-        targets = self._targets(np.asarray(com_ref_position_m, dtype=float), poses["left"], poses["right"],
+        com_ref_position_m, com_ref_velocity_mps = self._stabilised(
+            t_s, plan, schedule, np.asarray(com_ref_position_m, dtype=float),
+            np.asarray(com_ref_velocity_mps, dtype=float), feedback)
+        targets = self._targets(com_ref_position_m, poses["left"], poses["right"],
                                 weights["left"], weights["right"], lean_rad)
         arm_rates = (self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"])
                      if plan_runs else None)
@@ -302,6 +313,22 @@ class KinematicController:
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _stabilised(self, t_s: float, plan: Plan, schedule, com_m: np.ndarray, com_mps: np.ndarray,
+                    feedback: SupportFeedback | None) -> tuple[np.ndarray, np.ndarray]:
+        """The CoM reference (m, m/s) shifted by the running stabiliser's offset, which the
+        feedback drives on a running single support only and which decays elsewhere."""
+        if self.stabiliser is None:
+            return com_m, com_mps
+        steps, j = plan.footsteps, schedule.step_index
+        running_stance = schedule.phase == "single" and j < len(steps) and steps[j].mode == "run"
+        used = feedback if running_stance else None
+        dt = max(t_s - self.state.t_s, 0.0)
+        before = self.state.com_offset_m
+        self.state.com_offset_m = self.stabiliser.step(before, used, dt)
+        shift = self.state.com_offset_m
+        rate = (self.state.com_offset_m - before) / dt if dt > 0.0 else np.zeros(2)
+        return com_m + np.array([shift[0], shift[1], 0.0]), com_mps + np.array([rate[0], rate[1], 0.0])
 
     def _swing_arms(self, plan: Plan, step_index: int, left: FootPose, right: FootPose) -> np.ndarray | None:
         """While the plan runs, the arm swing owns the shoulder pitch joints: it moves them in the IK
