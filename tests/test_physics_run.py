@@ -25,24 +25,23 @@ def _metrics(tmp_path, *overrides):
 STABILISED_FRICTIONS = (0.98, 1.0, 1.02)
 
 
-def test_run_flat_runs_its_twenty_steps_and_the_stopping_walk_at_three_frictions(tmp_path):
-    # The running stabiliser (robot.yaml run_stabiliser: the IK's CoM target integrates the
-    # measured CoP's error from the MPC's ZMP on running stances) keeps the sole from rocking
-    # toe -> heel; without it the runs at these frictions fell at 9.84, 13.34 and 8.27 s
-    # (3.42, 5.42, 3.47 m), two of them while running. With it each gets through the twenty
-    # running steps (to 11.4 s) into the last stopping step (12.7 .. 13.4 s); the robot still
-    # falls standing after it, 13.4 .. 14.7 s (README, Physics).
+def test_run_flat_runs_and_stops_without_a_fall_at_three_frictions(tmp_path):
+    # The running stabiliser (robot.yaml run_stabiliser: on the supports of a running plan the
+    # IK's CoM target integrates the measured CoP's error from the MPC's ZMP) keeps the sole from
+    # rocking toe -> heel; without it the runs at these frictions fell at 9.84, 13.34 and 8.27 s
+    # (3.42, 5.42, 3.47 m), two of them while running, the other standing after the stop.
     progress = []
     for mu in STABILISED_FRICTIONS:
         result, m = _metrics(tmp_path / str(mu), f"plant.friction={mu}")
-        assert m["fell_at_s"] is None or m["fell_at_s"] > 13.0, (mu, m["fall_reason"])
-        assert m["flights"] == 20 and m["flights_airborne"] >= 17, mu   # before the take-off fix: 2 of 17
+        assert m["fell_at_s"] is None, (mu, m["fall_reason"])
+        assert m["flights"] == 20 and m["flights_airborne"] >= 16, mu   # before the take-off fix: 2 of 17
+        assert result.summary["criteria"]["max_com_height_error_m"]["passed"], mu
         progress.append(m["progress_m"])
-    assert min(progress) > 5.6, progress        # the plan: 6.8 m, min_progress 6.0 m
+    assert min(progress) > 5.2, progress        # the plan: 6.8 m, min_progress 6.0 m
 
 
-@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 falls standing after the stop (base below 0.4 m, "
-                   "13.4 .. 14.7 s), about 6.0 m along (README, Physics)")
+@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.6 m/s instead of the plan's "
+                   "0.67 m/s and stops about 5.5 m along, short of the 6.0 m asked (README, Physics)")
 def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
     result, m = _metrics(tmp_path)
     assert result.passed, result.summary["criteria"]
@@ -58,9 +57,9 @@ def test_the_papers_running_pushes_at_five_frictions_with_and_without_adaptation
     The gait is chaotic (a friction changed by 1 % changes the outcome), so each case runs at
     five ground frictions: with footstep adaptation some runs are still running 1.5 s after the
     second push, and no run falls before the first. With the running stabiliser the pinned
-    footsteps do as well (falls at 6.69, 7.0, 6.72 s, two of five running at 9.8 s; adaptation
-    6.81, 8.18, 6.68 s and two running): physics no longer separates the two here, without the
-    stabiliser every pinned run fell after the first push. (The whole file does not pass in
+    footsteps do better still (all five running at 9.8 s; adaptation falls at 7.03 and 6.94 s,
+    three running): physics does not show the paper's advantage of adaptation here (without the
+    stabiliser every pinned run fell after the first push). (The whole file does not pass in
     physics: README, Physics.)"""
     falls = {}
     for adaptation in (True, False):

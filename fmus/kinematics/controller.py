@@ -240,8 +240,8 @@ class KinematicController:
 
         next_footstep: the MPC's adapted landing footstep (x, y, z, yaw, slope) of the step
         after the current one; None uses the plan's. feedback: the plant's measurement at the
-        previous tick, for the running stabiliser (ignored without one, or off running single
-        supports).
+        previous tick, for the running stabiliser (ignored without one, in flights and in plans
+        that do not run).
         """
         if self.state is None:
             raise ConfigError("KinematicController.step called before reset(): reset it on the robot's feet")
@@ -317,12 +317,14 @@ class KinematicController:
     def _stabilised(self, t_s: float, plan: Plan, schedule, com_m: np.ndarray, com_mps: np.ndarray,
                     feedback: SupportFeedback | None) -> tuple[np.ndarray, np.ndarray]:
         """The CoM reference (m, m/s) shifted by the running stabiliser's offset, which the
-        feedback drives on a running single support only and which decays elsewhere."""
+        feedback drives on the supports of a plan that runs and which decays in its flights
+        (a walking plan leaves it at 0)."""
         if self.stabiliser is None:
             return com_m, com_mps
-        steps, j = plan.footsteps, schedule.step_index
-        running_stance = schedule.phase == "single" and j < len(steps) and steps[j].mode == "run"
-        used = feedback if running_stance else None
+        # a plan that runs: every support (walking ones too: the stop after a run), never a flight
+        plan_runs = any(step.mode == "run" for step in plan.footsteps)
+        supported = plan_runs and schedule.phase in ("single", "double")
+        used = feedback if supported else None
         dt = max(t_s - self.state.t_s, 0.0)
         before = self.state.com_offset_m
         self.state.com_offset_m = self.stabiliser.step(before, used, dt)

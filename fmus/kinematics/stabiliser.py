@@ -9,8 +9,9 @@ CoP error, both relative to the CoM (so the robot's drift from the MPC's world d
     d offset / dt = zmp_gain_per_s * ((p_meas - c_meas) - (p_mpc - c_mpc)) - offset / leak_s
 
 horizontally, limited to max_offset_m. A CoP behind the MPC's ZMP moves the CoM target back,
-whose deceleration pushes the real ZMP forward. Off a running single support (double support,
-flights, walking) the offset only decays with leak_s, so walking never sees it.
+whose deceleration pushes the real ZMP forward. The controller feeds it on every support of a
+plan that runs (the stop after the run too); in flights the offset only decays with leak_s, and
+a walking plan never sees it.
 """
 from __future__ import annotations
 
@@ -43,8 +44,8 @@ class RunStabiliser:
                               f"max_offset_m >= 0, got {self}")
 
     def rate(self, offset_m: np.ndarray, feedback: SupportFeedback | None) -> np.ndarray:
-        """d offset / dt (m/s, horizontal) for the current offset and, on a running single support,
-        the feedback (None elsewhere: the offset decays)."""
+        """d offset / dt (m/s, horizontal) for the current offset and the feedback (None, or a
+        NaN CoP as in a flight: the offset decays)."""
         rate = -np.asarray(offset_m, dtype=float) / self.leak_s
         if feedback is None or not (np.all(np.isfinite(feedback.cop_m[:2]))
                                     and np.all(np.isfinite(feedback.zmp_ref_m[:2]))):
