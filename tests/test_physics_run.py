@@ -22,23 +22,26 @@ def _metrics(tmp_path, *overrides):
     return result, result.summary["metrics"]
 
 
-@pytest.mark.parametrize("friction", [0.99, 1.0, 1.01])
-def test_the_first_eight_running_steps_fly_without_a_fall(tmp_path, friction):
-    """The walking step, then 3.6 s of running (t = 2.4 .. 6.0 s): eight 0.15 s flights, at
-    three ground frictions (the gait is chaotic: the whole run's outcome changes with a 1 %
-    friction change or a 1e-12 m change of the MPC's outputs, its first eight steps do not).
-    A running swing lands with the body's falling velocity and takes off with its rising one;
-    before the take-off fix 2 flights of 17 were airborne in the whole run."""
-    _, m = _metrics(tmp_path, "duration_s=6.0", f"plant.friction={friction}")
-    assert m["fell_at_s"] is None, m["fall_reason"]
-    assert m["flights"] == 8
-    assert m["flights_airborne"] >= 7
-    assert m["progress_m"] > 1.8        # the plan: 2.65 m
+STABILISED_FRICTIONS = (0.98, 1.0, 1.02)
 
 
-@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.5 m/s instead of the plan's "
-                   "0.67 m/s, short of the 6.0 m asked, and falls after the stop (or, at a friction "
-                   "1-2 % off, while running; README, Physics)")
+def test_run_flat_runs_and_stops_without_a_fall_at_three_frictions(tmp_path):
+    # The running stabiliser (robot.yaml run_stabiliser: on the supports of a running plan the
+    # IK's CoM target integrates the measured CoP's error from the MPC's ZMP) keeps the sole from
+    # rocking toe -> heel; without it the runs at these frictions fell at 9.84, 13.34 and 8.27 s
+    # (3.42, 5.42, 3.47 m), two of them while running, the other standing after the stop.
+    progress = []
+    for mu in STABILISED_FRICTIONS:
+        result, m = _metrics(tmp_path / str(mu), f"plant.friction={mu}")
+        assert m["fell_at_s"] is None, (mu, m["fall_reason"])
+        assert m["flights"] == 20 and m["flights_airborne"] >= 16, mu   # before the take-off fix: 2 of 17
+        assert result.summary["criteria"]["max_com_height_error_m"]["passed"], mu
+        progress.append(m["progress_m"])
+    assert min(progress) > 5.2, progress        # the plan: 6.8 m, min_progress 6.0 m
+
+
+@pytest.mark.xfail(strict=True, reason="the PyBullet HRP-4 runs at about 0.6 m/s instead of the plan's "
+                   "0.67 m/s and stops about 5.5 m along, short of the 6.0 m asked (README, Physics)")
 def test_run_flat_passes_its_criteria_with_every_flight_airborne(tmp_path):
     result, m = _metrics(tmp_path)
     assert result.passed, result.summary["criteria"]
@@ -49,12 +52,15 @@ RUN_PUSH = RUN_FLAT.with_name("run_push.yaml")
 FRICTIONS = (0.98, 0.99, 1.0, 1.01, 1.02)
 
 
-def test_footstep_adaptation_absorbs_the_papers_pushes_while_running(tmp_path):
+def test_the_papers_running_pushes_at_five_frictions_with_and_without_adaptation(tmp_path):
     """Paper 7.2: (50, 75, 0) N at 5.15 s and (0, 75, 0) N at 8.3 s, 0.1 s each, while running.
     The gait is chaotic (a friction changed by 1 % changes the outcome), so each case runs at
-    five ground frictions: with the footsteps pinned to the plan every run falls after the first
-    push; with footstep adaptation some runs are still running 1.5 s after the second push.
-    (The whole file does not pass in physics: README, Physics.)"""
+    five ground frictions: with footstep adaptation some runs are still running 1.5 s after the
+    second push, and no run falls before the first. With the running stabiliser the pinned
+    footsteps do better still (all five running at 9.8 s; adaptation falls at 7.03 and 6.94 s,
+    three running): physics does not show the paper's advantage of adaptation here (without the
+    stabiliser every pinned run fell after the first push). (The whole file does not pass in
+    physics: README, Physics.)"""
     falls = {}
     for adaptation in (True, False):
         for mu in FRICTIONS:
@@ -65,6 +71,7 @@ def test_footstep_adaptation_absorbs_the_papers_pushes_while_running(tmp_path):
                                   controllers="inprocess")
             falls[adaptation, mu] = result.summary["metrics"]["fell_at_s"]
     pinned = [falls[False, mu] for mu in FRICTIONS]
-    assert all(t is not None and t > 5.15 for t in pinned), pinned
+    assert all(t is None or t > 5.15 for t in pinned), pinned
     adapted = [falls[True, mu] for mu in FRICTIONS]
+    assert all(t is None or t > 5.15 for t in adapted), adapted
     assert sum(t is None for t in adapted) >= 2, adapted
