@@ -17,6 +17,7 @@ from ismpc.fmus.fmi_plan_codec import N_PLAN, plan_variables
 from ismpc.fmus.fmi_terrain_codec import terrain_from_text
 from ismpc.fmus.fmi_variables import FmiVar, check_unique
 from ismpc.fmus.kinematics.controller import ControllerOutput, KinematicController, PhaseInfo
+from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import ROBOT_NAMES, load_robot
 
@@ -84,6 +85,14 @@ INPUTS = (
            "checked only", start=0),
     FmiVar("phase_time_left_s", "Real", "input", "MPC time left in the phase: checked only",
            unit="s", start=0.0),
+    *(FmiVar(f"zmp_{a}_m", "Real", "input", f"MPC ZMP over [t, t + delta), {a} (NaN in flight): "
+             f"the running stabiliser's reference", unit="m", start=0.0) for a in "xy"),
+    FmiVar("use_support_feedback", "Boolean", "input", "true: measured_com_* and measured_cop_* "
+           "hold the plant's measurement at t (the running stabiliser uses them)", start=False),
+    *(FmiVar(f"measured_com_{a}_m", "Real", "input", f"measured CoM at t, {a}", unit="m", start=0.0)
+      for a in "xy"),
+    *(FmiVar(f"measured_cop_{a}_m", "Real", "input", f"measured centre of pressure at t, {a} (NaN: "
+             f"no contact)", unit="m", start=0.0) for a in "xy"),
     *plan_variables("input"),
 )
 
@@ -160,6 +169,20 @@ def next_footstep(values: Mapping[str, Any]) -> FootPose | None:
     return FootPose(float(values["next_footstep_x_m"]), float(values["next_footstep_y_m"]),
                     float(values["next_footstep_z_m"]), float(values["next_footstep_yaw_rad"]),
                     float(values[f"plan[{j}].slope_rad"]))
+
+
+def support_feedback(values: Mapping[str, Any], delta_s: float) -> SupportFeedback | None:
+    """The plant's measurement and the MPC's ZMP and CoM at t, for the running stabiliser (the
+    MPC's CoM at t: its reference at t + delta less delta times its velocity)."""
+    if not values["use_support_feedback"]:
+        return None
+    com_m, com_mps = com_reference(values)
+
+    def xy0(prefix: str) -> np.ndarray:
+        return np.array([values[f"{prefix}x_m"], values[f"{prefix}y_m"], 0.0], dtype=float)
+
+    return SupportFeedback(xy0("measured_com_"), xy0("measured_cop_"), xy0("zmp_"),
+                           com_m - delta_s * com_mps)
 
 
 def phase_info(values: Mapping[str, Any]) -> PhaseInfo:

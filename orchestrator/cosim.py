@@ -50,6 +50,7 @@ import numpy as np
 
 from ..fmus.common.errors import ConfigError
 from ..fmus.common.plan import Plan
+from ..fmus.kinematics.stabiliser import SupportFeedback
 from ..fmus.mpc import ComState, MpcOutput
 from .chain import command_schedule
 from .config import RunConfig
@@ -217,10 +218,13 @@ class FmuChain:
         self.fmus[kind].do_step(t_s, self.delta_s)
         self.bus.read_outputs(kind)
 
-    def joint_targets(self, t_s: float, out: MpcOutput) -> dict[str, float]:
+    def joint_targets(self, t_s: float, out: MpcOutput,
+                      feedback: SupportFeedback | None = None) -> dict[str, float]:
         """Step kinematics.fmu at t_s, after tick(t_s): the joint position targets (rad, by joint
         name) for t_s + delta, from the plan window and the MPC outputs of that tick (`out`,
         which must be that tick's). The physics plant sends them to its position servos.
+        feedback: the plant's measurement at t_s, for the kinematics' running stabiliser (the
+        MPC's ZMP of the tick reaches it by the wiring).
         The FMU's other outputs (sole targets, IK errors, contacts) are in kinematics_outputs."""
         if "kinematics" not in self.fmus:
             raise ConfigError("FmuChain(kinematics=False) has no kinematics FMU: create it with "
@@ -228,6 +232,13 @@ class FmuChain:
         if self._t_last_s is None or abs(t_s - self._t_last_s) > _EPS_S or abs(out.t_s - t_s) > _EPS_S:
             raise CosimError(f"joint_targets(t = {t_s:.6f} s, out at {out.t_s:.6f} s): call it after "
                              f"tick(t) with that tick's output (last tick: {self._t_last_s})")
+        if feedback is None:
+            self.bus.set_host({"use_support_feedback": False})
+        else:
+            com, cop = feedback.com_position_m, feedback.cop_m
+            self.bus.set_host({"use_support_feedback": True,
+                               **{f"measured_com_{a}_m": float(com[i]) for i, a in enumerate("xy")},
+                               **{f"measured_cop_{a}_m": float(cop[i]) for i, a in enumerate("xy")}})
         self._step("kinematics", t_s)
         return self._joints()
 

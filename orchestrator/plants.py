@@ -131,7 +131,7 @@ class PybulletPhysicsPlant:
         t_next = round(out.t_s + self.cfg.mpc.delta_s, 9)
         if "kinematics" in getattr(chain, "fmus", {}):   # co-simulation: kinematics.fmu gives the targets
             self.kin_out = None
-            self.joint_targets = chain.joint_targets(out.t_s, out)
+            self.joint_targets = chain.joint_targets(out.t_s, out, self._feedback(out))
         else:
             side = out.support_side if out.support_side in ("left", "right", "both") else "both"
             self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan, nxt,

@@ -249,7 +249,12 @@ SWING_PORTS = (Port("use_swing_foot", "Boolean", "output", "true: the swing foot
 KINEMATICS_FROM_MPC = ("com_ref_x_m", "com_ref_y_m", "com_ref_z_m", "com_ref_vx_mps", "com_ref_vy_mps",
                        "com_ref_vz_mps", "next_footstep_index", "next_footstep_x_m", "next_footstep_y_m",
                        "next_footstep_z_m", "next_footstep_yaw_rad", "phase", "support_side",
-                       "phase_time_left_s")
+                       "phase_time_left_s", "zmp_x_m", "zmp_y_m")
+FEEDBACK_PORTS = (Port("use_support_feedback", "Boolean", "output",
+                       "true: the plant's measured CoM and centre of pressure below are given"),
+                  *(_real(f"measured_com_{a}_m", f"plant CoM at t, {a}, m") for a in "xy"),
+                  *(_real(f"measured_cop_{a}_m", f"plant centre of pressure at t, {a}, m (NaN: no "
+                          f"contact)") for a in "xy"))
 
 
 def _plan_connections(target: str) -> list[Connection]:
@@ -276,8 +281,9 @@ def chain_wiring(kinematics: bool = True) -> WiringTable:
         from ..fmus.fmi_kinematics_io import N_JOINTS
 
         conns += [*_plan_connections("kinematics"), *_same_name("mpc", "kinematics", KINEMATICS_FROM_MPC),
+                  *_same_name(HOST, "kinematics", FEEDBACK_PORTS),
                   Connection("kinematics.q[*]", f"{HOST}.q[*]")]
-        ports += tuple(Port(f"q[{i}]", "Real", "input", "joint position target for the plant, rad")
+        ports += FEEDBACK_PORTS + tuple(Port(f"q[{i}]", "Real", "input", "joint position target for the plant, rad")
                        for i in range(N_JOINTS))
         defaults["kinematics.use_next_footstep"] = True
     return WiringTable(tuple(conns), defaults, ports)

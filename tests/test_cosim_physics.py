@@ -57,3 +57,38 @@ def test_the_fmu_chain_gives_the_physics_plant_the_in_process_joint_targets():
     assert not plant.state().fallen
     assert len(lifted) > 30 and max(lifted) > 0.03
     assert np.max(np.abs(np.array(heights) - cfg.planner.com_height_m)) < 0.03
+
+
+RUN_FLAT = SCENARIO.parent / "paper" / "run_flat.yaml"
+
+
+def test_the_kinematics_fmu_applies_the_running_stabiliser_as_in_process():
+    """3.5 s of paper 7.2 in PyBullet (the walking step, then 1.1 s of running): the plant's
+    measured CoM and centre of pressure go to kinematics.fmu through the host ports and the
+    MPC's ZMP through the wiring; its joint targets equal the in-process controller's, whose
+    running stabiliser moved the CoM target (so the FMU's did too)."""
+    cfg = resolve(load_scenario(RUN_FLAT))
+    delta = cfg.mpc.delta_s
+    inproc = InProcessChain(cfg)
+    plant = make_plant("pybullet", cfg, inproc.plan)
+    worst_q, offsets = 0.0, []
+    try:
+        with FmuChain(cfg, kinematics=True) as chain:
+            pred = None
+            for k in range(int(round(3.5 / delta))):
+                t = round(k * delta, 9)
+                ps = plant.state()
+                com = (ComState(ps.com_position_m, ps.com_velocity_mps) if pred is None
+                       else ComState(*pred))
+                a, _ = inproc.tick(t, com)
+                b, _ = chain.tick(t, com)
+                feedback = plant._feedback(a)     # the measurement both controllers get
+                plant.step(a, inproc)
+                q = chain.joint_targets(t, b, feedback)
+                worst_q = max(worst_q, max(abs(q[n] - v) for n, v in plant.joint_targets.items()))
+                offsets.append(float(np.hypot(*plant.kin.state.com_offset_m)))
+                pred = (a.com_position_m, a.com_velocity_mps)
+    finally:
+        plant.close()
+    assert worst_q <= 1e-9
+    assert max(offsets) > 1e-3 and not plant.state().fallen

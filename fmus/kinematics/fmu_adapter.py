@@ -19,7 +19,8 @@ from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from ismpc.fmus.fmi_kinematics_io import (VARIABLES, com_reference, make_controller, next_footstep,
-                                          output_values, phase_info, start_com, start_soles)
+                                          output_values, phase_info, start_com, start_soles,
+                                          support_feedback)
 from ismpc.fmus.fmi_plan_codec import decode_plan
 from ismpc.fmus.fmi_resources import bind_resources
 from ismpc.fmus.fmi_variables import initial_values, register_variables
@@ -87,5 +88,6 @@ class IsmpcKinematics(Fmi2Slave):
             self._plan, self._plan_key = decode_plan(v), key
         com_m, com_mps = com_reference(v)
         t_s = (round(current_time / delta) + 1) * delta
-        out = self._ctrl.step(t_s, com_m, com_mps, self._plan, next_footstep(v), phase_info(v))
+        out = self._ctrl.step(t_s, com_m, com_mps, self._plan, next_footstep(v), phase_info(v),
+                              support_feedback(v, delta))
         v.update(output_values(out, self._robot))
