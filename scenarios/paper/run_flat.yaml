@@ -10,9 +10,9 @@
 # The paper's arm swing in running belongs to the kinematic controller (HRP-4's arm_swing in
 # robots/hrp4/robot.yaml), not to this file.
 #
-# In PyBullet (README, Physics) all twenty running steps are taken with airborne flights, but at
-# about 0.45 m/s instead of 0.67 m/s, and the robot falls after the stop (14.7 s, 4.65 m with
-# --controllers inprocess): the criteria below are not met there yet.
+# In PyBullet (README, Physics), with --controllers inprocess, the twenty running steps and the
+# stop are taken without a fall (17 of 20 flights airborne) but at about 0.6 m/s instead of
+# 0.67 m/s: the robot stops 5.57 m along, and min_progress_m is not met there yet.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: twenty running steps with flight phases and the stop, without a fall.
