@@ -1,4 +1,4 @@
-"""IS-MPC core (paper sections 3, 5 and 9): pure numpy, QPs through proxsuite / qpsolvers."""
+"""IS-MPC core (paper sections 3, 5 and 9): numpy with compiled (numba) kernels, QPs by exact active sets, proxsuite / qpsolvers."""
 from .controller import ComState, IsMpc, MpcOutput
 from .model_plant import VhipPlant
 from .params import MpcParams
