@@ -1,4 +1,5 @@
-"""IS-MPC core (paper sections 3, 5 and 9): numpy with compiled (numba) kernels, QPs by exact active sets, proxsuite / qpsolvers."""
+"""IS-MPC core (paper sections 3, 5 and 9): numpy and compiled (numba) kernels; QPs by exact
+active sets, proxsuite / qpsolvers as the fallback and by choice."""
 from .controller import ComState, IsMpc, MpcOutput
 from .model_plant import VhipPlant
 from .params import MpcParams
