@@ -29,10 +29,10 @@ def _free_hessian(H, free):
 
 
 @kernel
-def free_factor(H, free_mask):
-    """Lower Cholesky factor of H on the variables of free_mask (LAPACK; LinAlgError if H
-    restricted to them is not positive definite, which a positive definite H never is)."""
-    return np.linalg.cholesky(_free_hessian(H, np.nonzero(free_mask)[0]))
+def free_factor(H, free):
+    """Lower Cholesky factor of H on the variables of index array free (LAPACK; LinAlgError if
+    H restricted to them is not positive definite, which a positive definite H never is)."""
+    return np.linalg.cholesky(_free_hessian(H, free))
 
 
 @kernel
@@ -64,7 +64,7 @@ def _solve(H, g, l, u, at_lo, factor, max_iter, tol):
         if free.shape[0]:
             rhs = -(g + H @ x)             # x is zero on the free variables here
             if it > 0:   # the free set moved: a principal block of a positive definite Hessian
-                L = np.linalg.cholesky(_free_hessian(H, free))
+                L = free_factor(H, free)
                 new = True
             x[free] = cho_solve(L, np.zeros(free.shape[0], np.int64), rhs[free])
         grad = H @ x + g
@@ -99,7 +99,7 @@ def _cached_factor(H: np.ndarray, free: np.ndarray) -> np.ndarray:
     hit = _factors.get(key)
     if hit is not None and hit[0] is H:
         return hit[1]
-    factor = free_factor(H, free) if free.any() else np.zeros((0, 0))
+    factor = free_factor(H, np.flatnonzero(free)) if free.any() else np.zeros((0, 0))
     _keep(H, free, factor)
     return factor
 

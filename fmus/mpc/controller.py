@@ -131,7 +131,7 @@ class IsMpc:
                              p00 * y + p01 * vy + b0 * zy, vpred.z_m[1]])
         vel_next = np.array([p10 * x + p11 * vx + b1 * zx + d1 * g_tan_x,
                              p10 * y + p11 * vy + b1 * zy, vpred.zdot_mps[1]])
-        a_z = g * float(w[0]) - (g if slope0 == 0.0 else g * math.cos(slope0))
+        a_z = g * float(w[0]) - g * math.cos(slope0)   # g'_z of eq. (25) at t_k
         acc = np.array([lam0 * (x - zx) + g_tan_x, lam0 * (y - zy), a_z])
 
         fv = hp.fvars

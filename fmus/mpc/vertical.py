@@ -37,29 +37,28 @@ class VerticalModel:
         C, d = params.C, params.delta_s
         n = np.arange(1, C + 1)[:, None]
         i = np.arange(C)[None, :]
-        self.Sv = np.where(i < n, d, 0.0)                    # zdot^{k+n} = zdot^k + Sv a
-        self.Sz = np.where(i < n, d * d * (n - i - 0.5), 0.0)  # z^{k+n} = z^k + n d zdot^k + Sz a
-        self.n_delta = d * np.arange(1, C + 1)
-        self.Dm = np.eye(C) - np.eye(C, k=-1)                # differences, first against previous
+        Sv = np.where(i < n, d, 0.0)                         # zdot^{k+n} = zdot^k + Sv a
+        Sz = np.where(i < n, d * d * (n - i - 0.5), 0.0)     # z^{k+n} = z^k + n d zdot^k + Sz a
+        n_delta = d * np.arange(1, C + 1)
+        Dm = np.eye(C) - np.eye(C, k=-1)                     # differences, first against previous
         self.params = params
         g, mg = params.gravity_mps2, params.mass_kg * params.gravity_mps2
-        self.Az, self.Av = self.Sz * g, self.Sv * g          # sensitivities of z, zdot to w
+        Az, Av = Sz * g, Sv * g                              # sensitivities of z, zdot to w
         self.beta_w = params.beta_z * mg * mg                # beta_z in N^-2 -> per (f/(m g))^2
         # the Hessian depends on nothing that changes between ticks
-        self.H = 2.0 * (self.Az.T @ self.Az + params.alpha_z * self.Av.T @ self.Av
-                        + self.beta_w * self.Dm.T @ self.Dm)
-        self.AzT, self.AvT = self.Az.T.copy(), self.Av.T.copy()
+        self.H = 2.0 * (Az.T @ Az + params.alpha_z * Av.T @ Av + self.beta_w * Dm.T @ Dm)
+        AzT, AvT = Az.T.copy(), Av.T.copy()
         self.eye = np.eye(C)
         self.no_rows, self.no_rhs = np.zeros((0, C)), np.zeros(0)
         # on level ground (no tilted support in the horizon) g'_z = g throughout
         self.g_level = np.full(C, g)
         self.g_level.setflags(write=False)
         # the QP-z gradient is linear in (z^k, zdot^k, Z_c*, g'_z):
-        # grad = z^k gz0 + zdot^k gv0 - G_ref Z_c* - G_g g'_z
-        self.grad_ref = 2.0 * self.AzT
-        self.grad_gravity = 2.0 * (self.AzT @ self.Sz + params.alpha_z * self.AvT @ self.Sv)
-        self.grad_z0 = 2.0 * self.AzT @ np.ones(C)
-        self.grad_zdot0 = 2.0 * (self.AzT @ self.n_delta + params.alpha_z * self.AvT @ np.ones(C))
+        # grad = z^k grad_z0 + zdot^k grad_zdot0 - grad_ref Z_c* - grad_gravity g'_z
+        self.grad_ref = 2.0 * AzT
+        self.grad_gravity = 2.0 * (AzT @ Sz + params.alpha_z * AvT @ Sv)
+        self.grad_z0 = 2.0 * AzT @ np.ones(C)
+        self.grad_zdot0 = 2.0 * (AzT @ n_delta + params.alpha_z * AvT @ np.ones(C))
         self.grad_level = self.grad_gravity @ self.g_level
 
     def gravity_normal(self, tl: Timeline) -> np.ndarray:
