@@ -294,7 +294,7 @@ class KinematicController:
                                              max_change_rad)
         self.state.lean_rad = lean_rad
         com_ref_position_m, com_ref_velocity_mps = self._stabilised(
-            t_s, plan, schedule, np.asarray(com_ref_position_m, dtype=float),
+            t_s, plan_runs, schedule, np.asarray(com_ref_position_m, dtype=float),
             np.asarray(com_ref_velocity_mps, dtype=float), feedback)
         targets = self._targets(com_ref_position_m, poses["left"], poses["right"],
                                 weights["left"], weights["right"], lean_rad)
@@ -314,15 +314,15 @@ class KinematicController:
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
 
-    def _stabilised(self, t_s: float, plan: Plan, schedule, com_m: np.ndarray, com_mps: np.ndarray,
-                    feedback: SupportFeedback | None) -> tuple[np.ndarray, np.ndarray]:
+    def _stabilised(self, t_s: float, plan_runs: bool, schedule, com_m: np.ndarray,
+                    com_mps: np.ndarray, feedback: SupportFeedback | None
+                    ) -> tuple[np.ndarray, np.ndarray]:
         """The CoM reference (m, m/s) shifted by the running stabiliser's offset, which the
         feedback drives on the supports of a plan that runs and which decays in its flights
         (a walking plan leaves it at 0)."""
         if self.stabiliser is None:
             return com_m, com_mps
         # a plan that runs: every support (walking ones too: the stop after a run), never a flight
-        plan_runs = any(step.mode == "run" for step in plan.footsteps)
         supported = plan_runs and schedule.phase in ("single", "double")
         used = feedback if supported else None
         dt = max(t_s - self.state.t_s, 0.0)
