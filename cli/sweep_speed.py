@@ -27,6 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--accel", dest="accel_mps2", type=float, default=DEFAULT_ACCEL_MPS2,
                         metavar="MPS2", help="rise of the command from 0.3 m/s to the speed, m/s^2 "
                                              "(default %(default)s)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+                        help="override a key of every run's scenario, as `ismpc run --set` (e.g. "
+                             "plant.flight_com_z_gain=0.3)")
     parser.add_argument("--plant", choices=("pybullet", "model"), default="pybullet",
                         help="pybullet (default): the robot in physics; model: the MPC's point mass")
     parser.add_argument("--controllers", choices=("fmu", "inprocess"), default="inprocess",
@@ -65,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     speeds, frictions = sorted(set(args.speeds)), sorted(set(args.frictions))
     try:
         scenarios = [parse_scenario(sweep_scenario_yaml(v, t_bar_s=args.t_bar_s, accel_mps2=args.accel_mps2),
-                                    f"<sweep {v} m/s>", friction_overrides(v, mu))
+                                    f"<sweep {v} m/s>", [*args.overrides, *friction_overrides(v, mu)])
                      for v in speeds for mu in frictions]
     except ScenarioError as exc:
         print("\n".join(str(p) for p in exc.problems), file=sys.stderr)

@@ -8,14 +8,14 @@ RUN_START_MPS + accel (t - WALK_S)) to the speed under test; the velocity-driven
 section 6) runs once L = v T exceeds L_max. Three choices make this a test of running rather
 than of the start:
 
-- the planner's nominal step duration is T_bar_s (0.6 s, the paper's OP3 value; its ramp-running
-  run uses 0.7) instead of HRP-4's walking 0.9 s, whose timing law gives 0.47 s steps of 0.47 m
-  at 1 m/s, strides the robot falls from after 4-5 s;
+- the planner's nominal step duration is T_bar_s (0.7 s, the paper's value for its running over
+  ramps, section 9.1) instead of HRP-4's walking 0.9 s, whose timing law gives 0.47 s steps of
+  0.47 m at 1 m/s, strides the robot falls from after 4-5 s;
 - the command is acceleration-limited above RUN_START_MPS: a step from 0.3 m/s straight to
   1.4 m/s or more makes the first running steps fall, while the same speeds reached in steps
   are run for 10 m;
 - the rise starts at RUN_START_MPS = 0.9 m/s, above the walk-to-run threshold (with T_bar 0.6 s
-  L = v T exceeds L_max = 0.35 m from 0.74 m/s): a command rising from 0.3 m/s through the
+  L = v T exceeds L_max = 0.35 m from 0.74 m/s, with 0.7 s from 0.64 m/s): a command rising from 0.3 m/s through the
   threshold makes gait steps barely longer than L_max with short flights, and HRP-4 falls in
   the first flights (at 5.1-5.2 s at each friction in PyBullet), while a step to 0.9 m/s starts
   the running cleanly.
@@ -46,7 +46,7 @@ STEP_S = 0.4            # the command rises every STEP_S, by accel * STEP_S
 MARGIN_S = 3.5
 STEADY_WINDOW_S = 4.0   # steady speed: mean CoM x speed over the last 4 s of a run
 DEFAULT_SPEEDS_MPS = (0.8, 1.0, 1.15, 1.25, 1.4, 1.6, 1.8, 2.0)
-DEFAULT_T_BAR_S = 0.6
+DEFAULT_T_BAR_S = 0.7
 DEFAULT_ACCEL_MPS2 = 0.25
 DEFAULT_FRICTIONS = (0.97, 1.0, 1.03)
 

@@ -53,10 +53,20 @@ def test_the_duration_lets_a_robot_25_percent_slow_cover_the_distance_at_the_spe
 
 
 def test_the_planner_uses_the_given_t_bar_and_the_frictions_are_overrides():
-    s = parse_scenario(sweep_scenario_yaml(1.4, t_bar_s=0.7), "<sweep>", friction_overrides(1.4, 0.97))
-    assert s.planner["T_bar_s"] == 0.7 and set(s.planner) == {"T_bar_s"}   # the rest: the robot's
+    s = parse_scenario(sweep_scenario_yaml(1.4, t_bar_s=0.6), "<sweep>", friction_overrides(1.4, 0.97))
+    assert s.planner["T_bar_s"] == 0.6 and set(s.planner) == {"T_bar_s"}   # the rest: the robot's
     assert s.plant["friction"] == 0.97 and s.name == "top_speed_1.40mps_mu0.97"
-    assert parse_scenario(sweep_scenario_yaml(1.4), "<sweep>").planner["T_bar_s"] == 0.6
+    assert parse_scenario(sweep_scenario_yaml(1.4), "<sweep>").planner["T_bar_s"] == 0.7
+
+
+def test_set_overrides_reach_every_run(tmp_path, capsys):
+    # 3 s of simulated time cannot cover 10 m at 1.25 m/s: the override must fail the speed
+    code = main(["sweep-speed", "--plant", "model", "--speeds", "1.25", "--frictions", "1.0",
+                 "--set", "duration_s=3.0", "--out", str(tmp_path), "--json"])
+    assert code == 0
+    row, = json.loads(capsys.readouterr().out)["rows"]
+    run, = row["runs"]
+    assert not row["passed"] and run["status"] == "completed" and run["progress_m"] < 2.0
 
 
 def test_steady_speed_is_the_mean_com_speed_over_the_last_window():
