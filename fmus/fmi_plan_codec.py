@@ -14,7 +14,9 @@ from ismpc.fmus.common.errors import PlanError
 from ismpc.fmus.common.plan import Footstep, Plan, Region
 from ismpc.fmus.fmi_variables import FmiVar
 
-N_PLAN = 8
+# The MPC's window (its 1.8 s preview, the current support first) at the sweep's fastest running,
+# 2 m/s (0.24 s steps with T_bar 0.7 s), holds 10 footsteps; 12 leave room for shorter steps.
+N_PLAN = 12
 MODE_CODES = {"walk": 0, "run": 1}
 SIDE_CODES = {"both": 0, "left": 1, "right": 2}
 _MODES = {c: m for m, c in MODE_CODES.items()}

@@ -22,6 +22,7 @@ class PlantConfig:
     gui: bool = False
     solver_iterations: int = 20
     com_filter_gain: float = 0.0   # MPC state = prediction + gain (measured - prediction), per tick
+    flight_com_z_gain: float = 0.0  # in a flight no sole touches: the MPC's z, vz pulled to the measured by this gain
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,7 @@ from ..fmus.mpc import ComState
 from .chain import InProcessChain
 from .config import resolve
 from .criteria import RunRecord, evaluate_criteria, record_metrics
+from .mpc_state import mpc_com_state
 from .log import McapLog
 from .log_topics import footstep_payload
 from .plants import make_plant
@@ -157,9 +158,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                         if the_plant.kind == "model" or pred is None:
                             com = ComState(ps.com_position_m, ps.com_velocity_mps)
                         else:   # the MPC integrates its own model, pulled toward the measurement
-                            g = cfg.plant.com_filter_gain
-                            com = ComState(pred[0] + g * (ps.com_position_m - pred[0]),
-                                           pred[1] + g * (ps.com_velocity_mps - pred[1]))
+                            com = mpc_com_state(pred, ps, cfg.plant, phase == "flight")
                         t0 = time.perf_counter()
                         out, replanned = chain.tick(t, com)
                         tick_ms.append((time.perf_counter() - t0) * 1e3)

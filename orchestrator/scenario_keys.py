@@ -185,6 +185,9 @@ PLANT = Table((
     Key("com_filter_gain", Number(exclusive_minimum=0.0, maximum=1.0), "gain in (0, 1] of the "
         "filter on the measured CoM state fed to the MPC (1: no filtering)",
         default="plant's"),
+    Key("flight_com_z_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the MPC's "
+        "vertical CoM state (z, vz) to the measured one on the ticks of a flight in which no sole "
+        "touched the ground (the CoM is then ballistic); 0: off", default="plant's"),
 ))
 
 # Descriptions and bounds of the MpcParams fields that may be overridden under `mpc`.

@@ -20,6 +20,13 @@ than of the start:
   the first flights (at 5.1-5.2 s at each friction in PyBullet), while a step to 0.9 m/s starts
   the running cleanly.
 
+- the MPC's vertical CoM state is pulled to the measured one in flights (the plant's
+  flight_com_z_gain, FLIGHT_COM_Z_GAIN = 0.3; orchestrator/mpc_state.py): without it the robot
+  lands 70-80 ms late in every stance at 1.6 m/s (its take-off is faster upward than the MPC's,
+  its apex higher) and runs at about 0.78 of the command; with it the landings come within
+  10-20 ms of the plan and the robot runs at 0.92-0.94 of it. `--set plant.flight_com_z_gain=0`
+  sweeps without it.
+
 A speed passes when every one of its runs covers DISTANCE_M without a fall (runs are chaotic:
 a 1 % friction change can flip one run). The robot runs slower than commanded, so each run also
 reports its steady speed: the mean CoM x speed over the last STEADY_WINDOW_S of the run, when
@@ -49,6 +56,7 @@ DEFAULT_SPEEDS_MPS = (0.8, 1.0, 1.15, 1.25, 1.4, 1.6, 1.8, 2.0)
 DEFAULT_T_BAR_S = 0.7
 DEFAULT_ACCEL_MPS2 = 0.25
 DEFAULT_FRICTIONS = (0.97, 1.0, 1.03)
+FLIGHT_COM_Z_GAIN = 0.3  # plant.flight_com_z_gain of the sweep's scenarios, see above
 
 
 def command_profile(speed_mps: float, accel_mps2: float = DEFAULT_ACCEL_MPS2) -> list[tuple[float, float]]:
@@ -87,6 +95,8 @@ def sweep_scenario_yaml(speed_mps: float, robot: str = "hrp4", t_bar_s: float = 
             "command:\n" + command +
             "planner:\n"
             f"  T_bar_s: {t_bar_s:g}\n"
+            "plant:\n"
+            f"  flight_com_z_gain: {FLIGHT_COM_Z_GAIN:g}\n"
             "criteria:\n"
             "  no_fall: true\n"
             f"  min_progress_m: {DISTANCE_M}\n")

@@ -2,7 +2,7 @@
 
 A connection joins `component.variable` to `component.variable`. A variable
 name may hold `[*]`, meaning every index the component declares
-(`planner.plan[*].x_m -> mpc.plan[*].x_m` stands for plan[0].x_m .. plan[7].x_m);
+(`planner.plan[*].x_m -> mpc.plan[*].x_m` stands for plan[0].x_m .. plan[N_PLAN - 1].x_m);
 both ends must then have the same indices (the same size). The component
 `host` is the orchestrator itself: its output ports are signals it computes
 each step (the plant's CoM, the velocity command, where the feet landed), its

@@ -72,9 +72,9 @@ def test_a_type_mismatch_is_named():
 def test_a_size_mismatch_is_named():
     short = tuple(v for v in MPC if not v.name.startswith("plan")) + plan_variables("input", n=6)
     text = _problems(chain_wiring(), {**FMUS, "mpc": short})
-    assert "size mismatch: planner.plan[*].x_m has 8 elements but mpc.plan[*].x_m has 6" in text
+    assert f"size mismatch: planner.plan[*].x_m has {N_PLAN} elements but mpc.plan[*].x_m has 6" in text
     scalar = _replaced(chain_wiring(), "mpc.plan_count", "planner.plan[*].mode")
-    assert "planner.plan[*].mode has 8 elements but mpc.plan_count has a scalar" in _problems(scalar)
+    assert f"planner.plan[*].mode has {N_PLAN} elements but mpc.plan_count has a scalar" in _problems(scalar)
 
 
 def test_an_unknown_name_is_named_with_close_names():

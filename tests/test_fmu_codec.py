@@ -59,9 +59,10 @@ def test_plan_decoding_errors_name_the_variable():
         decode_plan({**values, "plan[1].side": 7})
     with pytest.raises(PlanError, match="steps must follow each other"):
         decode_plan({**values, "plan[3].start_s": 9.0})
-    long_plan = Plan(walking_plan().footsteps
-                     + (Footstep(0.9, 0.0, 0.0, 0.0, 9.2, 1.0, 0.0, "walk", 0.7, "left"),))
-    with pytest.raises(PlanError, match="holds 8"):
+    base = walking_plan().footsteps                     # 8 footsteps, the last one ends at 9.2 s
+    long_plan = Plan(base + tuple(Footstep(0.9 + 0.1 * i, 0.0, 0.0, 0.0, 9.2 + i, 1.0, 0.0, "walk", 0.7, "left")
+                                  for i in range(N_PLAN + 1 - len(base))))
+    with pytest.raises(PlanError, match=f"holds {N_PLAN}"):
         encode_plan(long_plan)
 
 

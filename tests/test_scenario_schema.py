@@ -30,7 +30,8 @@ CONTRACT = {
 }
 PLANNER_KEYS = {"alpha", "T_bar_s", "L_bar_m", "L_max_m", "double_support_fraction",
                 "foot_distance_m", "swing_height_m"}
-PLANT_KEYS = {"physics_rate_hz", "friction", "gui", "solver_iterations", "com_filter_gain"}
+PLANT_KEYS = {"physics_rate_hz", "friction", "gui", "solver_iterations", "com_filter_gain",
+              "flight_com_z_gain"}
 UNITS = {"_s": " s", "_m": " m", "_mps": "m/s", "_N": " N", "_deg": "deg", "_rad": "rad",
          "_radps": "rad/s", "_hz": "Hz", "_kg": "kg", "_mps2": "m/s^2"}
 
@@ -159,7 +160,7 @@ EXAMPLE = {
                  "max_com_height_error_m": 0.05, "max_speed_error_mps": 0.15},
     "mpc": {"solver": "proxqp", "alpha_z": 1e-5, "max_footsteps": 3, "footstep_adaptation": False},
     "plant": {"physics_rate_hz": 1000, "friction": 0.9, "gui": False, "solver_iterations": 50,
-              "com_filter_gain": 1.0},
+              "com_filter_gain": 1.0, "flight_com_z_gain": 0.3},
 }
 STEPS = {"robot": "op3", "duration_s": 5, "footsteps": [
     {"x_m": 0.05, "y_m": -0.04, "single_support_s": 0.3, "transition_s": 0.1, "mode": "walk"},
@@ -195,6 +196,7 @@ BAD = [
     edit(EXAMPLE, ["mpc", "delta_s"], -0.01), edit(EXAMPLE, ["mpc", "max_footsteps"], 0),
     edit(EXAMPLE, ["mpc", "horizon"], 1), edit(EXAMPLE, ["planner", "T_bar_s"], 0),
     edit(EXAMPLE, ["plant", "gui"], "no"), edit(EXAMPLE, ["plant", "com_filter_gain"], 1.5),
+    edit(EXAMPLE, ["plant", "flight_com_z_gain"], 1.5), edit(EXAMPLE, ["plant", "flight_com_z_gain"], -0.1),
     edit(STEPS, ["footsteps", 0, "mode"], "jog"), edit(STEPS, ["footsteps", 0, "transition_s"], 0),
     edit(STEPS, ["footsteps", 1, "single_support_s"], DELETE), edit(EXAMPLE, ["terrain"], []),
 ]

@@ -5,7 +5,11 @@ sole above the higher tread. Along the straight path from the foot's current pos
 to its landing pose, the ground under the sole (the axis-aligned box around the
 sole rectangle) gives at each point of the path the height the sole must stay
 above: the highest ground under it, plus margin_m where the sole straddles ground
-of different heights or lies over ground higher than both ends of the swing.
+of different heights or lies over ground higher than both ends of the swing. A ramp counts
+with its surface: under a sole that overlaps it, the heights of the ramp at the two ends of the
+overlap; its tilt within the sole is not a riser (a sole landing on a ramp is tilted with it).
+The ends of the path are where the sole is and where it lands: they need no more than their own
+height.
 ``SoleClearance.move_window`` then picks the widest window of horizontal motion
 inside the remaining swing whose foot heights meet that profile, the vertical
 trajectory (rise to the apex, descent to the target) being given. On level ground
@@ -43,18 +47,23 @@ class SoleClearance:
                  margin_m: float = 0.02) -> None:
         self.half_m = (0.5 * foot_length_m, 0.5 * foot_width_m)
         self.margin_m = margin_m
-        boxes = [(p.x_m[0], p.x_m[1], p.y_m[0], p.y_m[1], p.z_m, p.z_m) for p in terrain.patches]
+        # (x0, x1, y0, y1, height at x0, dz/dx): patches are level, ramps rise along +x
+        boxes = [(p.x_m[0], p.x_m[1], p.y_m[0], p.y_m[1], p.z_m, 0.0) for p in terrain.patches]
         for r in terrain.ramps:
-            boxes.append((r.x_m[0], r.x_m[1], r.y_m[0], r.y_m[1], r.z_m, r.height_at_m(r.x_m[1])))
+            boxes.append((r.x_m[0], r.x_m[1], r.y_m[0], r.y_m[1], r.z_m, math.tan(math.radians(r.slope_deg))))
         self._boxes = np.array(boxes, dtype=float).reshape(-1, 6)
         self._plane = not terrain.patches       # infinite ground at z = 0 under everything
-        heights = np.r_[self._boxes[:, 4:].ravel(), [0.0] if self._plane else []]
+        b = self._boxes
+        heights = np.r_[b[:, 4], b[:, 4] + (b[:, 1] - b[:, 0]) * b[:, 5], [0.0] if self._plane else []]
         self.level = bool(np.ptp(heights) < LEVEL_M) if heights.size else True
 
     def heights_m(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(highest, lowest) ground (m) under the sole at each (x, y, yaw) row of poses.
+        """(highest, lowest) ground (m) under the sole at each (x, y, yaw) row of poses."""
+        high, low, _ = self._ground_m(poses)
+        return high, low
 
-        Ramps count with their height range over their whole extent (conservative)."""
+    def _ground_m(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(highest, lowest, largest rise within one ramp) of the ground under the sole, m."""
         x, y, yaw = poses[:, 0:1], poses[:, 1:2], poses[:, 2:3]
         c, s = np.abs(np.cos(yaw)), np.abs(np.sin(yaw))
         hx = c * self.half_m[0] + s * self.half_m[1]
@@ -63,19 +72,23 @@ class SoleClearance:
         eps = 1e-6
         over = ((b[:, 0] < x + hx - eps) & (b[:, 1] > x - hx + eps)
                 & (b[:, 2] < y + hy - eps) & (b[:, 3] > y - hy + eps))
-        high = np.where(over, b[:, 5], -np.inf).max(axis=1, initial=-np.inf)
-        low = np.where(over, b[:, 4], np.inf).min(axis=1, initial=np.inf)
+        # the ground's height at both ends of the overlap of the sole's x range with each box
+        z_a = b[:, 4] + (np.maximum(x - hx, b[:, 0]) - b[:, 0]) * b[:, 5]
+        z_b = b[:, 4] + (np.minimum(x + hx, b[:, 1]) - b[:, 0]) * b[:, 5]
+        high = np.where(over, np.maximum(z_a, z_b), -np.inf).max(axis=1, initial=-np.inf)
+        low = np.where(over, np.minimum(z_a, z_b), np.inf).min(axis=1, initial=np.inf)
+        tilt = np.where(over, np.abs(z_b - z_a), 0.0).max(axis=1, initial=0.0)
         if self._plane:
             high, low = np.maximum(high, 0.0), np.minimum(low, 0.0)
         low = np.where(np.isfinite(low), low, high)
-        return high, low
+        return high, low, tilt
 
     def required_z_m(self, start: np.ndarray, goal: np.ndarray, start_ground_z_m: float) -> np.ndarray:
         """Lowest sole height (m) at PATH_SAMPLES points from start to goal, (x, y, yaw) each."""
         s = np.linspace(0.0, 1.0, PATH_SAMPLES)[:, None]
-        high, low = self.heights_m(start + s * (goal - start))
+        high, low, tilt = self._ground_m(start + s * (goal - start))
         ends_m = max(start_ground_z_m, high[-1])
-        riser = (high - low > LEVEL_M) | (high > ends_m + LEVEL_M)
+        riser = (high - low - tilt > LEVEL_M) | (high > ends_m + LEVEL_M)
         return high + np.where(riser, self.margin_m, 0.0)
 
     def move_window(self, t_s: float, touchdown_s: float, start: np.ndarray, goal: np.ndarray,
@@ -85,10 +98,12 @@ class SoleClearance:
         if self.level or touchdown_s <= t_s:
             return t_s, touchdown_s
         required = self.required_z_m(np.asarray(start, float), np.asarray(goal, float), start_ground_z_m)
-        if required.max() <= max(required[0], required[-1]) + 1e-9:
-            return t_s, touchdown_s      # no riser to pass: the rise and the descent clear the ground
         times = np.linspace(t_s, touchdown_s, TIME_SAMPLES)
         z = z_at(times)
+        # the sole is at its start and lands at its goal: the ends need no more than that
+        required[0], required[-1] = min(required[0], z[0]), min(required[-1], z[-1])
+        if required.max() <= max(required[0], required[-1]) + 1e-9:
+            return t_s, touchdown_s      # no riser to pass: the rise and the descent clear the ground
         # between two path points the sole needs the higher of their heights; at the start, its own
         interval = np.maximum(required[1:], required[:-1])
         duration_s = touchdown_s - t_s

@@ -1,0 +1,42 @@
+"""The CoM state the MPC starts a tick from: its own prediction, pulled toward the measurement."""
+from types import SimpleNamespace
+
+import numpy as np
+
+from ismpc.orchestrator.config import PlantConfig
+from ismpc.orchestrator.mpc_state import mpc_com_state
+
+PRED = (np.array([1.0, 0.1, 0.78]), np.array([0.9, 0.0, -0.3]))
+
+
+def measured(contact: bool = False):
+    return SimpleNamespace(com_position_m=np.array([0.9, 0.12, 0.80]),
+                           com_velocity_mps=np.array([0.7, 0.02, -0.1]), sole_contact=contact)
+
+
+def test_by_default_the_mpc_runs_on_its_own_model():
+    s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=True)
+    np.testing.assert_array_equal(s.position_m, PRED[0])
+    np.testing.assert_array_equal(s.velocity_mps, PRED[1])
+
+
+def test_in_a_ballistic_flight_only_the_vertical_state_moves_toward_the_measurement():
+    s = mpc_com_state(PRED, measured(), PlantConfig(flight_com_z_gain=0.3), in_flight=True)
+    np.testing.assert_allclose(s.position_m, [1.0, 0.1, 0.78 + 0.3 * 0.02])
+    np.testing.assert_allclose(s.velocity_mps, [0.9, 0.0, -0.3 + 0.3 * 0.2])
+
+
+def test_a_support_or_a_sole_touching_in_the_flight_leaves_the_prediction():
+    plant = PlantConfig(flight_com_z_gain=1.0)
+    for state in (mpc_com_state(PRED, measured(), plant, in_flight=False),
+                  mpc_com_state(PRED, measured(contact=True), plant, in_flight=True)):
+        np.testing.assert_array_equal(state.position_m, PRED[0])
+        np.testing.assert_array_equal(state.velocity_mps, PRED[1])
+
+
+def test_the_filter_gain_acts_on_every_axis_and_the_larger_gain_on_z_in_flight():
+    s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.5, flight_com_z_gain=0.2), in_flight=True)
+    np.testing.assert_allclose(s.position_m, [0.95, 0.11, 0.79])
+    s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.1, flight_com_z_gain=1.0), in_flight=True)
+    np.testing.assert_allclose(s.position_m, [0.99, 0.102, 0.80])
+    np.testing.assert_allclose(s.velocity_mps, [0.88, 0.002, -0.1])
