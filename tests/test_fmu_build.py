@@ -8,6 +8,7 @@ from xml.etree.ElementTree import fromstring
 import pytest
 from fmpy.validation import validate_fmu
 
+from ismpc.fmus.fmi_plan_codec import N_PLAN
 from ismpc.fmus.fmi_kinematics_io import JOINT_NAMES
 from ismpc.fmus.build import FMUS, fmu_variables_markdown, host_requirements_markdown, variable_table
 from test_fmu_support import built_fmus
@@ -75,8 +76,8 @@ def test_each_fmu_carries_its_modules_under_its_own_name(fmu_dir):
 
 def test_variables_markdown_collapses_indexed_rows_and_keeps_joint_names(fmu_dir):
     mpc = fmu_variables_markdown(fmu_dir / "mpc.fmu")
-    assert "| `plan[0..7].x_m` | input | Real | m |" in mpc
-    assert "| `footstep[0..7].yaw_rad` | output | Real | rad |" in mpc
+    assert f"| `plan[0..{N_PLAN - 1}].x_m` | input | Real | m |" in mpc
+    assert f"| `footstep[0..{N_PLAN - 1}].yaw_rad` | output | Real | rad |" in mpc
     assert "| `phase` | output | Integer |  | gait phase at t: 0 single support" in mpc
     kin = fmu_variables_markdown(fmu_dir / "kinematics.fmu")
     names = JOINT_NAMES["hrp4"][3], JOINT_NAMES["op3"][3]
