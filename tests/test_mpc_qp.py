@@ -166,3 +166,20 @@ def test_envelope_cholesky_equals_the_dense_factor_and_rejects_indefinite_matric
     indefinite = _arrow_matrix(rng)
     indefinite[5, 5] = -1.0
     assert factor_hessian(indefinite) is None
+
+
+def test_proxqp_solves_an_equality_row_of_huge_coefficients_as_its_scaled_twin():
+    # the stability row of a vertical plan far off reaches 1e21: scaled, the same constraint
+    from ismpc.fmus.mpc.qp import ROW_SCALE_ABOVE, Problem, ProxQpWorkspace
+
+    rng = np.random.default_rng(3)
+    n = 12
+    M = rng.normal(size=(n, n))
+    H, g = M @ M.T + n * np.eye(n), rng.normal(size=n)
+    row = rng.normal(size=(1, n))
+    C, l, u = np.eye(n), -np.ones(n), np.ones(n)
+    small = ProxQpWorkspace().solve(Problem(H, g, row, np.array([0.3]), C, l, u))
+    big = ProxQpWorkspace().solve(Problem(H, g, row * 1e21, np.array([0.3e21]), C, l, u))
+    assert small.found and big.found and 1e21 > ROW_SCALE_ABOVE
+    np.testing.assert_allclose(big.x, small.x, atol=1e-8)
+    assert abs(float((row @ big.x)[0]) - 0.3) < 1e-8

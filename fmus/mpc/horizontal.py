@@ -18,7 +18,7 @@ from .dynamics import interval_matrices, stability_row, tail_weights
 from .footsteps import FootstepVars, footstep_terms
 from .jit import kernel
 from .params import MpcParams
-from .qp import INF, Problem
+from .qp import INF, Problem, scaled_equalities
 from .timeline import Timeline
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
@@ -250,7 +250,9 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
 
 
 def relax_stability(p: Problem, weight: float = 1e4) -> Problem:
-    """Fallback: the stability equality becomes a heavily weighted cost term."""
-    H = p.H + 2.0 * weight * p.A.T @ p.A
-    g = p.g - 2.0 * weight * p.A.T @ p.b
+    """Fallback: the stability equality becomes a heavily weighted cost term (a row of huge
+    coefficients scaled first, see qp.ROW_SCALE_ABOVE: squared, 1e21 would swamp the cost)."""
+    A, b = scaled_equalities(p.A, p.b)
+    H = p.H + 2.0 * weight * A.T @ A
+    g = p.g - 2.0 * weight * A.T @ b
     return Problem(H=H, g=g, A=np.zeros((0, p.n)), b=np.zeros(0), C=p.C, l=p.l, u=p.u)

@@ -15,6 +15,15 @@ import numpy as np
 from ..common.errors import SolverError
 
 INF = 1e20  # bound of an inactive inequality row
+# An equality row whose largest coefficient exceeds this is divided by it before ProxQP sees it:
+# the stability constraint's row grows with exp(eta T) and, for a vertical plan far off, reaches
+# 1e21, where ProxQP iterates for minutes; scaled, the same problem solves in 1 ms. Rows below
+# the threshold are passed as built (solutions unchanged to the bit).
+ROW_SCALE_ABOVE = 1e8
+# ProxQP's inner iterations per outer one (its default 1500): on problems far off (a robot
+# falling) a solve could take 1-100 s; bounded, it gives up in milliseconds and the MPC's
+# relaxed fallback takes over.
+MAX_INNER_ITERATIONS = 100
 
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
@@ -67,8 +76,7 @@ class ProxQpWorkspace:
         key = (p.n, p.A.shape[0], p.C.shape[0])
         t0 = time.perf_counter()
         qp = self._qps.get(key)
-        A = p.A if p.A.shape[0] else None
-        b = p.b if p.A.shape[0] else None
+        A, b = scaled_equalities(p.A, p.b) if p.A.shape[0] else (None, None)
         rows = (None, None, None, p.l, p.u) if self._box else (p.C, p.l, p.u)
         if qp is None:
             qp = self._new_qp(p, key, A, b, rows)
@@ -96,6 +104,7 @@ class ProxQpWorkspace:
         qp.settings.eps_abs = self._eps_abs
         qp.settings.eps_rel = 0.0
         qp.settings.max_iter = self._max_iter
+        qp.settings.max_iter_in = MAX_INNER_ITERATIONS
         qp.settings.verbose = False
         qp.init(p.H, p.g, A, b, *rows)
         qp.solve()
@@ -104,6 +113,17 @@ class ProxQpWorkspace:
             qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
         self._qps[key] = qp
         return qp
+
+
+def scaled_equalities(A: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A x = b with every row whose largest |coefficient| exceeds ROW_SCALE_ABOVE divided by it
+    (the same constraint, well scaled); the arrays themselves when no row does."""
+    size = np.max(np.abs(A), axis=1)
+    big = size > ROW_SCALE_ABOVE
+    if not big.any():
+        return A, b
+    scale = np.where(big, size, 1.0)
+    return A / scale[:, None], b / scale
 
 
 class QpsolversBackend:
