@@ -23,6 +23,7 @@ class PlantConfig:
     solver_iterations: int = 20
     com_filter_gain: float = 0.0   # MPC state = prediction + gain (measured - prediction), per tick
     flight_com_z_gain: float = 0.0  # in a flight no sole touches: the MPC's z, vz pulled to the measured by this gain
+    running_stance_vz_gain: float = 0.6  # single support of a running step: the MPC's vz pulled to the measured
 
 
 @dataclass(frozen=True)

@@ -114,6 +114,21 @@ def flight_counts(record: RunRecord) -> tuple[int | None, int | None]:
     return len(starts), len(starts) - len(touched)
 
 
+def flights_landed_early(record: RunRecord) -> int | None:
+    """Flights (as in flight_counts) whose only sole contact came in their last control period:
+    the landing foot met the ground less than one period before the planned touchdown. None
+    where the record has no phases or no contact data."""
+    if record.phase is None or record.sole_contact is None:
+        return None
+    flight = np.asarray(record.phase) == "flight"
+    contact = flight & np.asarray(record.sole_contact, dtype=bool)
+    last = flight & ~np.concatenate([flight[1:], [False]])      # a flight's last tick (or the record's)
+    starts = flight & ~np.concatenate([[False], flight[:-1]])
+    label = np.cumsum(starts)
+    early = set(label[contact & last]) - set(label[contact & ~last])
+    return len(early)
+
+
 def _no_overhang_contact(record: RunRecord) -> CriterionResult:
     contact = np.asarray(record.overhang_contact, dtype=bool)
     if contact.ndim == 0:
@@ -179,6 +194,7 @@ def record_metrics(record: RunRecord) -> dict[str, float | str | None]:
         "sim_time_s": float(t[-1]) if len(t) else 0.0,
         "flights": flights,
         "flights_airborne": airborne,
+        "flights_landed_early": flights_landed_early(record.upto_fall()),
         "progress_m": progress_m(record),
         "max_speed_mps": max_speed_mps(record),
         "fell_at_s": record.fell_at_s,

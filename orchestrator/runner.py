@@ -20,7 +20,7 @@ from ..fmus.mpc import ComState
 from .chain import InProcessChain
 from .config import resolve
 from .criteria import RunRecord, evaluate_criteria, record_metrics
-from .mpc_state import mpc_com_state
+from .mpc_state import is_running_stance, mpc_com_state
 from .log import McapLog
 from .log_topics import footstep_payload
 from .plants import make_plant
@@ -139,6 +139,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
             pushes = sorted(scenario.pushes, key=lambda p: p.t_s)
             pred = None
             phase = None
+            running_stance = False
             n_ticks = int(round(scenario.duration_s / delta))
             try:
                 with _stop_requests() as stop:
@@ -158,7 +159,8 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                         if the_plant.kind == "model" or pred is None:
                             com = ComState(ps.com_position_m, ps.com_velocity_mps)
                         else:   # the MPC integrates its own model, pulled toward the measurement
-                            com = mpc_com_state(pred, ps, cfg.plant, phase == "flight")
+                            com = mpc_com_state(pred, ps, cfg.plant, phase == "flight",
+                                                running_stance)
                         t0 = time.perf_counter()
                         out, replanned = chain.tick(t, com)
                         tick_ms.append((time.perf_counter() - t0) * 1e3)
@@ -172,6 +174,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                             phase = out.phase
                         the_plant.step(out, chain)
                         pred = (out.com_position_m, out.com_velocity_mps)
+                        running_stance = is_running_stance(out, chain.plan)
                         ps = the_plant.state()
                         log.write("/plant/state", the_plant.t_s, _plant_payload(ps))
                         if the_plant.joint_targets is not None:

@@ -187,7 +187,10 @@ PLANT = Table((
         default="plant's"),
     Key("flight_com_z_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the MPC's "
         "vertical CoM state (z, vz) to the measured one on the ticks of a flight in which no sole "
-        "touched the ground (the CoM is then ballistic); 0: off", default="plant's"),
+        "touched the ground (the CoM is then ballistic); 0: off", default="0"),
+    Key("running_stance_vz_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the "
+        "MPC's vertical CoM velocity to the measured one on the single supports of running steps "
+        "(a flight follows); 0: off", default="0.6"),
 ))
 
 # Descriptions and bounds of the MpcParams fields that may be overridden under `mpc`.

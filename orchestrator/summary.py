@@ -35,6 +35,9 @@ METRICS: dict[str, str] = {
                "MPC phases",
     "flights_airborne": "of those, the flights during which no sole touched the ground (physics plant); "
                         "null on the model plant",
+    "flights_landed_early": "of the others, the flights whose only contact was the landing foot in "
+                            "their last control period (less than one period before the planned "
+                            "touchdown); null on the model plant",
     "fall_reason": "how the robot fell (which link touched the ground, or base too low); null "
                    "when it did not fall",
 }

@@ -6,7 +6,7 @@ import pytest
 
 from ismpc.fmus.common.errors import IsmpcError
 from ismpc.orchestrator.criteria import (CriterionResult, RunRecord, com_x_speed_mps,
-                                         evaluate_criteria, flight_counts, max_speed_mps,
+                                         evaluate_criteria, flight_counts, flights_landed_early, max_speed_mps,
                                          record_metrics)
 from ismpc.orchestrator.scenario import Criteria
 from ismpc.orchestrator.summary import METRICS, build_summary, write_summary
@@ -126,6 +126,12 @@ def test_flights_and_airborne_flights_are_counted_per_flight_phase():
     rec = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=phase, sole_contact=contact)
     assert flight_counts(rec) == (3, 2)
     assert record_metrics(rec)["flights"] == 3 and record_metrics(rec)["flights_airborne"] == 2
+    assert flights_landed_early(rec) == 0          # that touch was mid-flight
+    # the third flight's landing foot meets the ground in its last tick: landed early, not airborne
+    contact[len(stance) * 3 + len(flight) * 3 - 1] = True
+    rec = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=phase, sole_contact=contact)
+    assert flight_counts(rec) == (3, 1) and flights_landed_early(rec) == 1
+    assert record_metrics(rec)["flights_landed_early"] == 1
     # a fall in the second flight: only the flights started before it count
     fell = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, fell_at_s=t[len(stance) * 2 + len(flight)],
                      phase=phase, sole_contact=contact)
@@ -156,6 +162,7 @@ def test_summary_shape_matches_scenarios_md(tmp_path):
         "metrics": {"sim_time_s": 10.0, "wall_time_s": 4.0, "real_time_factor": 2.5,
                     "progress_m": pytest.approx(7.2), "max_speed_mps": 0.72, "fell_at_s": None,
                     "mpc_tick_ms_median": 0.4, "qp_failures": 0, "flights": None, "flights_airborne": None,
+                    "flights_landed_early": None,
                     "fall_reason": None},
     }
     assert list(summary["metrics"]) == list(METRICS)

@@ -14,10 +14,19 @@ def measured(contact: bool = False):
                            com_velocity_mps=np.array([0.7, 0.02, -0.1]), sole_contact=contact)
 
 
-def test_by_default_the_mpc_runs_on_its_own_model():
-    s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=True)
-    np.testing.assert_array_equal(s.position_m, PRED[0])
-    np.testing.assert_array_equal(s.velocity_mps, PRED[1])
+def test_by_default_the_mpc_runs_on_its_own_model_but_on_running_stances():
+    for in_flight in (True, False):
+        s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=in_flight)
+        np.testing.assert_array_equal(s.position_m, PRED[0])
+        np.testing.assert_array_equal(s.velocity_mps, PRED[1])
+
+
+def test_on_a_running_stance_only_the_vertical_velocity_moves_toward_the_measurement():
+    s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=False, running_stance=True)
+    np.testing.assert_array_equal(s.position_m, PRED[0])           # the servos' sag is left out
+    np.testing.assert_allclose(s.velocity_mps, [0.9, 0.0, -0.3 + 0.6 * 0.2])
+    off = mpc_com_state(PRED, measured(), PlantConfig(running_stance_vz_gain=0.0), False, True)
+    np.testing.assert_array_equal(off.velocity_mps, PRED[1])
 
 
 def test_in_a_ballistic_flight_only_the_vertical_state_moves_toward_the_measurement():
@@ -27,7 +36,7 @@ def test_in_a_ballistic_flight_only_the_vertical_state_moves_toward_the_measurem
 
 
 def test_a_support_or_a_sole_touching_in_the_flight_leaves_the_prediction():
-    plant = PlantConfig(flight_com_z_gain=1.0)
+    plant = PlantConfig(flight_com_z_gain=1.0, running_stance_vz_gain=0.0)
     for state in (mpc_com_state(PRED, measured(), plant, in_flight=False),
                   mpc_com_state(PRED, measured(contact=True), plant, in_flight=True)):
         np.testing.assert_array_equal(state.position_m, PRED[0])
@@ -40,3 +49,18 @@ def test_the_filter_gain_acts_on_every_axis_and_the_larger_gain_on_z_in_flight()
     s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.1, flight_com_z_gain=1.0), in_flight=True)
     np.testing.assert_allclose(s.position_m, [0.99, 0.102, 0.80])
     np.testing.assert_allclose(s.velocity_mps, [0.88, 0.002, -0.1])
+
+
+def test_a_running_stance_is_a_single_support_on_a_footstep_left_by_a_flight():
+    from ismpc.fmus.common.plan import Footstep, Plan
+    from ismpc.orchestrator.mpc_state import is_running_stance
+
+    plan = Plan((Footstep(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, "walk", 0.7, "both"),
+                 Footstep(0.15, 0.09, 0.0, 0.0, 1.0, 0.5, 0.2, "walk", 0.7, "left"),
+                 Footstep(0.45, -0.09, 0.0, 0.0, 1.7, 0.3, 0.15, "run", 0.7, "right")))
+    def out(phase, next_index):
+        return SimpleNamespace(phase=phase, next_footstep_index=next_index)
+    assert is_running_stance(out("single", 3), plan)         # on the footstep at 0.45 m, a flight next
+    assert not is_running_stance(out("flight", 3), plan)
+    assert not is_running_stance(out("single", 2), plan)     # on the walking footstep at 0.15 m
+    assert not is_running_stance(out("single", 0), plan)

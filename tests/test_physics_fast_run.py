@@ -1,10 +1,11 @@
 """Fast running in PyBullet: HRP-4 commanded to 1.6 m/s on flat ground (the sweep-speed scenario).
 
-Through run_scenario(..., plant="pybullet", controllers="inprocess"), friction 1. Without the
-flight re-sync (plant.flight_com_z_gain = 0) the robot's take-off is faster upward than the MPC's,
-its apex higher, and every landing comes 70-80 ms after the plan's: it runs at about 0.78 of
-the command. With the sweep's 0.3 the MPC plans each stance from the flight the robot really
-takes and the robot runs at about 0.94 of the command.
+Through run_scenario(..., plant="pybullet", controllers="inprocess"), friction 1. With the MPC
+open loop (plant.flight_com_z_gain and plant.running_stance_vz_gain 0) the robot's take-off is
+faster upward than the MPC's, its apex higher, and every landing comes 70-80 ms after the plan's:
+it runs at about 0.78 of the command. With the sweep's flight re-sync (0.3) and the default
+vertical velocity feedback on running stances (0.6) the MPC plans each stance and flight from
+the vertical motion the robot really has, and the robot runs at about 0.94 of the command.
 """
 from __future__ import annotations
 
@@ -17,17 +18,16 @@ SPEED_MPS = 1.6
 
 def _run(tmp_path, *overrides):
     scenario = parse_scenario(sweep_scenario_yaml(SPEED_MPS), "<sweep>", list(overrides))
-    assert scenario.plant["flight_com_z_gain"] == (0.0 if overrides else 0.3)
     result = run_scenario(scenario, runs_dir=tmp_path, plant="pybullet", controllers="inprocess")
     m = result.summary["metrics"]
     return m, run_steady_speed_mps(str(result.run_dir), m["fell_at_s"] is not None)
 
 
-def test_the_flight_resync_keeps_a_fast_run_near_its_command(tmp_path):
+def test_vertical_feedback_keeps_a_fast_run_near_its_command(tmp_path):
     on, steady_on = _run(tmp_path / "on")
     assert on["fell_at_s"] is None and on["progress_m"] >= DISTANCE_M
-    assert steady_on >= 0.9 * SPEED_MPS, steady_on              # measured 1.50 m/s
-    assert on["flights_airborne"] >= 0.9 * on["flights"], (on["flights_airborne"], on["flights"])
-    off, steady_off = _run(tmp_path / "off", "plant.flight_com_z_gain=0")
+    assert steady_on >= 0.9 * SPEED_MPS, steady_on              # measured 1.51 m/s
+    assert on["flights_airborne"] + on["flights_landed_early"] >= 0.95 * on["flights"], on
+    off, steady_off = _run(tmp_path / "off", "plant.flight_com_z_gain=0", "plant.running_stance_vz_gain=0")
     assert off["fell_at_s"] is None
     assert steady_off <= 0.85 * SPEED_MPS, steady_off           # measured 1.26 m/s

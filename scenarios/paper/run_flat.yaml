@@ -10,9 +10,10 @@
 # The paper's arm swing in running belongs to the kinematic controller (HRP-4's arm_swing in
 # robots/hrp4/robot.yaml), not to this file.
 #
-# In PyBullet (README, Physics), with --controllers inprocess, the twenty running steps and the
-# stop are taken without a fall (17 of 20 flights airborne) but at about 0.6 m/s instead of
-# 0.67 m/s: the robot stops 5.57 m along, and min_progress_m is not met there yet.
+# In PyBullet (README, Physics), with --controllers inprocess, the file passes: the twenty running
+# steps and the stop without a fall, 6.1-6.2 m at frictions 0.97-1.03 (the MPC's vertical
+# velocity pulled to the measured one on running stances, plant.running_stance_vz_gain 0.6 by
+# default; without it the robot lands late, runs at about 0.6 m/s and stops 5.57 m along).
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: twenty running steps with flight phases and the stop, without a fall.

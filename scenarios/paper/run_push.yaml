@@ -12,9 +12,9 @@
 # Each gives the 38 kg robot about 7.5 N s / 38 kg = 0.2 m/s sideways (and the first also
 # 0.13 m/s forward); the lateral kinematic box leaves +/-0.06 m of footstep adaptation.
 #
-# In PyBullet (README, Physics; --controllers inprocess) the robot withstands both pushes and
-# falls in the stopping walk (13.07 s, 4.84 m); without footstep adaptation it falls at 6.63 s,
-# after the first push. On the model plant the file passes, and fails without adaptation.
+# In PyBullet (README, Physics; --controllers inprocess) the file passes at frictions 0.98-1.02
+# (6.1-6.2 m); with --set mpc.footstep_adaptation=false four of those five runs pass too and one
+# falls at 7.7 s. On the model plant the file passes, and fails without adaptation.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: withstands both pushes to the end (without footstep adaptation it falls).
