@@ -26,10 +26,13 @@
 # only with the chest leaned forward (up to 25 deg, robots/hrp4/robot.yaml `crouch`) and the
 # rear heel lifted at the end of each crouched double support: upright and flat-footed, the
 # stance and rear ankles meet their -56.7 deg dorsiflexion limit.
-# In PyBullet the robot walks up, over the top, down and under the overhang to the switch at
-# 16 s (CoM height error 0.029 m, no overhang contact); after the switch it falls running at
-# 23.4 s (10.2 m, 13 of 15 flights airborne): running in physics is an open limit (README
-# "Physics").
+# In PyBullet (--controllers inprocess, friction 1) the robot walks up, over the top, down and
+# under the overhang to the switch at 16 s (no overhang contact) and runs to the end without a
+# fall, 17.0 m, but at most 0.98 m/s over 1 s: max_speed_error_mps fails (README "Physics").
+# This plan's running strides are long (0.49 m in 0.43 s steps with T_bar 0.9 s) and run better
+# with the MPC's vertical state open loop: with the default running_stance_vz_gain 0.6 the runs
+# at frictions 0.98-1.02 fall at 29.0, 13.2, 19.6, 21.7 and 14.5 s, without it at 29.1, 13.2,
+# (none), 27.4 and 14.5 s (two of them on the stairs, before the switch).
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: stairs, crouch and walk-to-run transition without a fall,
@@ -66,6 +69,9 @@ planner:
   T_bar_s: 0.9
   L_bar_m: 0.3
   L_max_m: 0.35
+
+plant:
+  running_stance_vz_gain: 0.0   # see above
 
 criteria:
   no_fall: true
