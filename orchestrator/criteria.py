@@ -99,19 +99,26 @@ def max_speed_mps(record: RunRecord, window_s: float = SPEED_WINDOW_S) -> float 
     return float(np.max((x[end] - x[start]) / (t[end] - t[start])))
 
 
+def _flight_labels(record: RunRecord) -> tuple[np.ndarray, np.ndarray]:
+    """(flight, label): per tick, whether its MPC phase is "flight", and the number (from 1) of
+    the flight phase it is in; a flight phase is a maximal run of consecutive flight ticks."""
+    flight = np.asarray(record.phase) == "flight"
+    starts = flight & ~np.concatenate([[False], flight[:-1]])
+    return flight, np.cumsum(starts)
+
+
 def flight_counts(record: RunRecord) -> tuple[int | None, int | None]:
     """(planned flight phases, those during which no sole touched the ground): a flight phase is a
     maximal run of consecutive ticks whose MPC phase is "flight"; one that the record ends inside
     (a fall) counts only up to there. None where the record has no phases or no contact data."""
     if record.phase is None:
         return None, None
-    flight = np.asarray(record.phase) == "flight"
-    starts = np.flatnonzero(flight & ~np.concatenate([[False], flight[:-1]]))
+    flight, label = _flight_labels(record)
+    flights = int(label[-1]) if len(label) else 0
     if record.sole_contact is None:
-        return len(starts), None
-    label = np.cumsum(np.isin(np.arange(len(flight)), starts))   # number of the flight each tick is in
+        return flights, None
     touched = set(label[flight & np.asarray(record.sole_contact, dtype=bool)])
-    return len(starts), len(starts) - len(touched)
+    return flights, flights - len(touched)
 
 
 def flights_landed_early(record: RunRecord) -> int | None:
@@ -120,13 +127,10 @@ def flights_landed_early(record: RunRecord) -> int | None:
     where the record has no phases or no contact data."""
     if record.phase is None or record.sole_contact is None:
         return None
-    flight = np.asarray(record.phase) == "flight"
+    flight, label = _flight_labels(record)
     contact = flight & np.asarray(record.sole_contact, dtype=bool)
     last = flight & ~np.concatenate([flight[1:], [False]])      # a flight's last tick (or the record's)
-    starts = flight & ~np.concatenate([[False], flight[:-1]])
-    label = np.cumsum(starts)
-    early = set(label[contact & last]) - set(label[contact & ~last])
-    return len(early)
+    return len(set(label[contact & last]) - set(label[contact & ~last]))
 
 
 def _no_overhang_contact(record: RunRecord) -> CriterionResult:
@@ -189,12 +193,13 @@ def evaluate_criteria(criteria: Criteria, record: RunRecord) -> dict[str, Criter
 def record_metrics(record: RunRecord) -> dict[str, float | str | None]:
     """The metrics of summary.json that come from the record itself (see summary.METRICS)."""
     t = np.asarray(record.t_s, dtype=float)
-    flights, airborne = flight_counts(record.upto_fall())
+    flown = record.upto_fall()
+    flights, airborne = flight_counts(flown)
     return {
         "sim_time_s": float(t[-1]) if len(t) else 0.0,
         "flights": flights,
         "flights_airborne": airborne,
-        "flights_landed_early": flights_landed_early(record.upto_fall()),
+        "flights_landed_early": flights_landed_early(flown),
         "progress_m": progress_m(record),
         "max_speed_mps": max_speed_mps(record),
         "fell_at_s": record.fell_at_s,

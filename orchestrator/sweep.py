@@ -5,7 +5,7 @@ file), run once per ground friction (`plant.friction` set as a `--set` override 
 The robot walks at WALK_MPS for WALK_S, then the command steps to RUN_START_MPS and rises from
 there in piecewise-constant steps of accel * STEP_S every STEP_S (never above the ramp
 RUN_START_MPS + accel (t - WALK_S)) to the speed under test; the velocity-driven planner (paper
-section 6) runs once L = v T exceeds L_max. Three choices make this a test of running rather
+section 6) runs once L = v T exceeds L_max. Four choices make this a test of running rather
 than of the start:
 
 - the planner's nominal step duration is T_bar_s (0.7 s, the paper's value for its running over
@@ -14,12 +14,11 @@ than of the start:
 - the command is acceleration-limited above RUN_START_MPS: a step from 0.3 m/s straight to
   1.4 m/s or more makes the first running steps fall, while the same speeds reached in steps
   are run for 10 m;
-- the rise starts at RUN_START_MPS = 0.9 m/s, above the walk-to-run threshold (with T_bar 0.6 s
-  L = v T exceeds L_max = 0.35 m from 0.74 m/s, with 0.7 s from 0.64 m/s): a command rising from 0.3 m/s through the
-  threshold makes gait steps barely longer than L_max with short flights, and HRP-4 falls in
-  the first flights (at 5.1-5.2 s at each friction in PyBullet), while a step to 0.9 m/s starts
-  the running cleanly.
-
+- the rise starts at RUN_START_MPS = 0.9 m/s, above the walk-to-run threshold (L = v T exceeds
+  L_max = 0.35 m from 0.64 m/s with T_bar 0.7 s, from 0.74 m/s with 0.6 s): a command rising
+  from 0.3 m/s through the threshold makes gait steps barely longer than L_max with short
+  flights, and HRP-4 fell in the first flights (at 5.1-5.2 s at each friction in PyBullet,
+  T_bar 0.6 s), while a step to 0.9 m/s starts the running cleanly;
 - the MPC's vertical CoM state is pulled to the measured one in flights (the plant's
   flight_com_z_gain, FLIGHT_COM_Z_GAIN = 0.3; orchestrator/mpc_state.py), beside the default
   pull of its vertical velocity on running stances (running_stance_vz_gain 0.6): with the MPC

@@ -98,12 +98,13 @@ class SoleClearance:
         if self.level or touchdown_s <= t_s:
             return t_s, touchdown_s
         required = self.required_z_m(np.asarray(start, float), np.asarray(goal, float), start_ground_z_m)
-        times = np.linspace(t_s, touchdown_s, TIME_SAMPLES)
-        z = z_at(times)
         # the sole is at its start and lands at its goal: the ends need no more than that
-        required[0], required[-1] = min(required[0], z[0]), min(required[-1], z[-1])
+        z_start, z_goal = z_at(np.array([t_s, touchdown_s]))
+        required[0], required[-1] = min(required[0], z_start), min(required[-1], z_goal)
         if required.max() <= max(required[0], required[-1]) + 1e-9:
             return t_s, touchdown_s      # no riser to pass: the rise and the descent clear the ground
+        times = np.linspace(t_s, touchdown_s, TIME_SAMPLES)
+        z = z_at(times)
         # between two path points the sole needs the higher of their heights; at the start, its own
         interval = np.maximum(required[1:], required[:-1])
         duration_s = touchdown_s - t_s

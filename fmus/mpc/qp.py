@@ -21,8 +21,8 @@ INF = 1e20  # bound of an inactive inequality row
 # the threshold are passed as built (solutions unchanged to the bit).
 ROW_SCALE_ABOVE = 1e8
 # ProxQP's inner iterations per outer one (its default 1500): on problems far off (a robot
-# falling) a solve could take 1-100 s; bounded, it gives up in milliseconds and the MPC's
-# relaxed fallback takes over.
+# falling) a solve could take 1-100 s; bounded, it gives up within tens of milliseconds and the
+# MPC's relaxed fallback takes over.
 MAX_INNER_ITERATIONS = 100
 
 
