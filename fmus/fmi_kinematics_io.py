@@ -87,12 +87,17 @@ INPUTS = (
            unit="s", start=0.0),
     *(FmiVar(f"zmp_{a}_m", "Real", "input", f"MPC ZMP over [t, t + delta), {a} (NaN in flight): "
              f"the running stabiliser's reference", unit="m", start=0.0) for a in "xy"),
-    FmiVar("use_support_feedback", "Boolean", "input", "true: measured_com_* and measured_cop_* "
-           "hold the plant's measurement at t (the running stabiliser uses them)", start=False),
+    FmiVar("use_support_feedback", "Boolean", "input", "true: measured_com_*, measured_cop_* and "
+           "measured_*_sole_yaw_rad hold the plant's measurement at t (the running stabiliser and the "
+           "heading correction use them)", start=False),
     *(FmiVar(f"measured_com_{a}_m", "Real", "input", f"measured CoM at t, {a}", unit="m", start=0.0)
       for a in "xy"),
     *(FmiVar(f"measured_cop_{a}_m", "Real", "input", f"measured centre of pressure at t, {a} (NaN: "
              f"no contact)", unit="m", start=0.0) for a in "xy"),
+    *(FmiVar(f"measured_{side}_sole_yaw_rad", "Real", "input", f"measured heading of the {side} sole "
+             f"at t (NaN: no contact), given with use_support_feedback: the heading correction", unit="rad",
+             start=0.0)
+      for side in ("left", "right")),
     *plan_variables("input"),
 )
 
@@ -182,7 +187,8 @@ def support_feedback(values: Mapping[str, Any], delta_s: float) -> SupportFeedba
         return np.array([values[f"{prefix}x_m"], values[f"{prefix}y_m"], 0.0], dtype=float)
 
     return SupportFeedback(xy0("measured_com_"), xy0("measured_cop_"), xy0("zmp_"),
-                           com_m - delta_s * com_mps)
+                           com_m - delta_s * com_mps,
+                           (float(values["measured_left_sole_yaw_rad"]), float(values["measured_right_sole_yaw_rad"])))
 
 
 def phase_info(values: Mapping[str, Any]) -> PhaseInfo:

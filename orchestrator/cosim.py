@@ -238,7 +238,9 @@ class FmuChain:
             com, cop = feedback.com_position_m, feedback.cop_m
             self.bus.set_host({"use_support_feedback": True,
                                **{f"measured_com_{a}_m": float(com[i]) for i, a in enumerate("xy")},
-                               **{f"measured_cop_{a}_m": float(cop[i]) for i, a in enumerate("xy")}})
+                               **{f"measured_cop_{a}_m": float(cop[i]) for i, a in enumerate("xy")},
+                               **{f"measured_{side}_sole_yaw_rad": float(yaw)
+                                  for side, yaw in zip(("left", "right"), feedback.sole_yaw_rad)}})
         self._step("kinematics", t_s)
         return self._joints()
 

@@ -147,7 +147,8 @@ class PybulletPhysicsPlant:
         CoM is the prediction one period later)."""
         m, delta = self._last, self.cfg.mpc.delta_s
         return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
-                               out.com_position_m - delta * out.com_velocity_mps)
+                               out.com_position_m - delta * out.com_velocity_mps,
+                               (m.left_sole_yaw_rad, m.right_sole_yaw_rad))
 
     def close(self) -> None:
         self.sim.close()

@@ -254,7 +254,9 @@ FEEDBACK_PORTS = (Port("use_support_feedback", "Boolean", "output",
                        "true: the plant's measured CoM and centre of pressure below are given"),
                   *(_real(f"measured_com_{a}_m", f"plant CoM at t, {a}, m") for a in "xy"),
                   *(_real(f"measured_cop_{a}_m", f"plant centre of pressure at t, {a}, m (NaN: no "
-                          f"contact)") for a in "xy"))
+                          f"contact)") for a in "xy"),
+                  *(_real(f"measured_{side}_sole_yaw_rad", f"plant {side} sole heading at t, rad (NaN: no "
+                          f"contact)") for side in ("left", "right")))
 
 
 def _plan_connections(target: str) -> list[Connection]:

@@ -41,6 +41,7 @@ class RobotSpec:
     crouch: dict[str, float] = field(default_factory=dict)   # CROUCH_KEYS (kinematics in a crouch); {}: none
     arm_swing: dict[str, Any] | None = None   # ismpc.fmus.kinematics.arm_swing.ArmSwing fields; None: none
     run_stabiliser: dict[str, float] | None = None   # ismpc.fmus.kinematics.stabiliser.RunStabiliser fields
+    heading_time_constant_s: float | None = None     # ismpc.fmus.kinematics.heading filter; None: off
 
     def mpc_params(self):
         """The MPC parameters as an MpcParams (ConfigError if a field is unknown)."""
@@ -121,7 +122,18 @@ def load_robot(name: str) -> RobotSpec:
         mpc=mpc, planner=planner, joint_names=joint_names, crouch=crouch,
         arm_swing=_arm_swing(data, joint_names, where),
         run_stabiliser=_run_stabiliser(data),
+        heading_time_constant_s=_positive_or_none(data, "heading_time_constant_s", where),
     )
+
+
+def _positive_or_none(data: dict, key: str, where: str) -> float | None:
+    """An optional positive number of robot.yaml (None when absent)."""
+    value = data.get(key)
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        raise ConfigError(f"{where}: {key} must be a positive number (s), got {value!r}")
+    return float(value)
 
 
 def _run_stabiliser(data: dict) -> dict[str, float] | None:

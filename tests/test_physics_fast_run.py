@@ -3,9 +3,10 @@
 Through run_scenario(..., plant="pybullet", controllers="inprocess"), friction 1. With the MPC
 open loop (plant.flight_com_z_gain and plant.running_stance_vz_gain 0) the robot's take-off is
 faster upward than the MPC's, its apex higher, and every landing comes 70-80 ms after the plan's:
-it runs at about 0.78 of the command. With the sweep's flight re-sync (0.3) and the default
-vertical velocity feedback on running stances (0.6) the MPC plans each stance and flight from
-the vertical motion the robot really has, and the robot runs at about 0.94 of the command.
+it runs at about 0.87 of the command (0.78 before the heading correction, when it also ran off
+its line). With the sweep's flight re-sync (0.3) and the default vertical velocity feedback on
+running stances (0.6) the MPC plans each stance and flight from the vertical motion the robot
+really has, and the robot runs at about 0.96 of the command.
 """
 from __future__ import annotations
 
@@ -26,8 +27,8 @@ def _run(tmp_path, *overrides):
 def test_vertical_feedback_keeps_a_fast_run_near_its_command(tmp_path):
     on, steady_on = _run(tmp_path / "on")
     assert on["fell_at_s"] is None and on["progress_m"] >= DISTANCE_M
-    assert steady_on >= 0.9 * SPEED_MPS, steady_on              # measured 1.51 m/s
+    assert steady_on >= 0.93 * SPEED_MPS, steady_on             # measured 1.54 m/s
     assert on["flights_airborne"] + on["flights_landed_early"] >= 0.95 * on["flights"], on
     off, steady_off = _run(tmp_path / "off", "plant.flight_com_z_gain=0", "plant.running_stance_vz_gain=0")
     assert off["fell_at_s"] is None
-    assert steady_off <= 0.85 * SPEED_MPS, steady_off           # measured 1.26 m/s
+    assert steady_off <= 0.9 * SPEED_MPS, steady_off            # measured 1.39 m/s

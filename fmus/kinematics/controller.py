@@ -25,6 +25,7 @@ from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.kinematics.arm_swing import ArmSwing
 from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
+from ismpc.fmus.kinematics.heading import HeadingCorrection
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
 from ismpc.fmus.kinematics.stabiliser import RunStabiliser, SupportFeedback
@@ -59,6 +60,7 @@ class ControllerState:
     feet: dict[str, FootState] = field(default_factory=dict)
     lean_rad: float = 0.0               # forward lean of the chest (crouch) given to the IK last tick
     com_offset_m: np.ndarray = field(default_factory=lambda: np.zeros(2))   # stabiliser's CoM shift
+    heading: HeadingCorrection = HeadingCorrection()   # plan world -> IK world (heading)
 
 
 @dataclass(frozen=True)
@@ -133,7 +135,8 @@ class KinematicController:
                  tolerance_m: float = 1e-5, waist_frame: str | None = None,
                  clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None,
                  crouch_lean: CrouchLean | None = None, crouch_heel_lift_below_m: float | None = None,
-                 arm_swing: ArmSwing | None = None, stabiliser: RunStabiliser | None = None) -> None:
+                 arm_swing: ArmSwing | None = None, stabiliser: RunStabiliser | None = None,
+                 heading_time_constant_s: float | None = None) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -150,6 +153,10 @@ class KinematicController:
         self.crouch_heel_lift_below_m = crouch_heel_lift_below_m
         self.arm_swing = arm_swing
         self.stabiliser = stabiliser
+        if heading_time_constant_s is not None and not heading_time_constant_s > 0.0:
+            raise ConfigError(f"heading_time_constant_s = {heading_time_constant_s} s: give a positive "
+                              "time constant, or None for no heading correction")
+        self.heading_time_constant_s = heading_time_constant_s
         self._arm_joints = () if arm_swing is None else tuple(
             self.ik.joint_names.index(n) for n in (arm_swing.left_joint, arm_swing.right_joint))
         self.iterations_per_tick = iterations_per_tick
@@ -173,6 +180,8 @@ class KinematicController:
             kwargs.setdefault("arm_swing", ArmSwing(**spec.arm_swing))
         if spec.run_stabiliser is not None:
             kwargs.setdefault("stabiliser", RunStabiliser(**spec.run_stabiliser))
+        if spec.heading_time_constant_s is not None:
+            kwargs.setdefault("heading_time_constant_s", spec.heading_time_constant_s)
         if terrain is not None:
             kwargs.setdefault("clearance", SoleClearance(terrain, spec.foot_length_m, spec.foot_width_m))
             kwargs.setdefault("toe_off_foot_length_m", spec.foot_length_m)
@@ -251,12 +260,17 @@ class KinematicController:
         schedule = gait_schedule(plan, t_s)
         if next_footstep is not None and not isinstance(next_footstep, FootPose):
             next_footstep = FootPose(*(float(v) for v in next_footstep))
+        plan_runs = any(step.mode == "run" for step in plan.footsteps)
+        heading = self._heading(t_s, plan_runs, schedule, feedback)
+        com_ref_position_m = heading.point(com_ref_position_m)
+        com_ref_velocity_mps = heading.vector(com_ref_velocity_mps)
         poses, twists, weights = {}, {}, {"left": 1.0, "right": 1.0}
         for side in ("left", "right"):
             foot = self.state.feet[side]
             wanted = schedule.foot(side)
             if wanted.in_air:
-                target = self._target_pose(plan, wanted.target_index, schedule.step_index, next_footstep, foot)
+                target = self._target_pose(plan, wanted.target_index, schedule.step_index, next_footstep, foot,
+                                           heading)
                 if foot.on_ground:
                     # lift off at the plan's instant if it lies within the last tick, else now
                     # (a foot at rest cannot already be part-way along its swing)
@@ -286,7 +300,6 @@ class KinematicController:
                     foot.lifted = poses[side]
         # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset);
         # a plan that runs keeps the trunk upright (the lean is a walking crouch's)
-        plan_runs = any(step.mode == "run" for step in plan.footsteps)
         lean_target_rad = (0.0 if self.crouch_lean is None or plan_runs
                            else self.crouch_lean.lean_rad(plan_height_m(plan, schedule.step_index, t_s)))
         max_change_rad = LEAN_RATE_RADPS * max(t_s - self.state.t_s, 0.0)
@@ -295,7 +308,7 @@ class KinematicController:
         self.state.lean_rad = lean_rad
         com_ref_position_m, com_ref_velocity_mps = self._stabilised(
             t_s, plan_runs, schedule, np.asarray(com_ref_position_m, dtype=float),
-            np.asarray(com_ref_velocity_mps, dtype=float), feedback)
+            np.asarray(com_ref_velocity_mps, dtype=float), _turned(feedback, heading))
         targets = self._targets(com_ref_position_m, poses["left"], poses["right"],
                                 weights["left"], weights["right"], lean_rad)
         arm_rates = (self._swing_arms(plan, schedule.step_index, poses["left"], poses["right"])
@@ -313,6 +326,24 @@ class KinematicController:
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _heading(self, t_s: float, plan_runs: bool, schedule, feedback: SupportFeedback | None
+                 ) -> HeadingCorrection:
+        """The heading correction at t_s: on the single support of a plan that runs, filtered
+        toward the measured yaw of the stance sole against its landed pose; held otherwise
+        (the identity without a heading time constant, and for a walking plan)."""
+        if self.heading_time_constant_s is None or not plan_runs:
+            return HeadingCorrection()
+        side = schedule.support
+        if (schedule.phase == "single" and side in ("left", "right") and feedback is not None
+                and self.state.feet[side].on_ground):
+            measured = float(feedback.sole_yaw_rad[0 if side == "left" else 1])
+            if math.isfinite(measured):
+                foot = self.state.feet[side].pose
+                self.state.heading = self.state.heading.toward(
+                    measured - foot.yaw_rad, np.array([foot.x_m, foot.y_m]), max(t_s - self.state.t_s, 0.0),
+                    self.heading_time_constant_s)
+        return self.state.heading
 
     def _stabilised(self, t_s: float, plan_runs: bool, schedule, com_m: np.ndarray,
                     com_mps: np.ndarray, feedback: SupportFeedback | None
@@ -370,13 +401,14 @@ class KinematicController:
         return lifted, foot_twist(lifted, rate)
 
     def _target_pose(self, plan: Plan, index: int | None, step_index: int, next_footstep: FootPose | None,
-                     foot: FootState) -> FootPose:
+                     foot: FootState, heading: HeadingCorrection) -> FootPose:
+        """The landing pose of a swing foot in the IK's world (a plan footstep turned by heading)."""
         if index is None:
             return foot.pose if foot.on_ground else foot.swing.target
         if index == step_index + 1 and next_footstep is not None:
-            return next_footstep
+            return heading.pose(next_footstep)
         step = plan.footsteps[index]
-        return FootPose(step.x_m, step.y_m, step.z_m, step.yaw_rad, step.slope_rad)
+        return heading.pose(FootPose(step.x_m, step.y_m, step.z_m, step.yaw_rad, step.slope_rad))
 
     def _targets(self, com_m: np.ndarray, left: FootPose, right: FootPose, left_weight: float = 1.0,
                  right_weight: float = 1.0, lean_rad: float = 0.0) -> IkTargets:
@@ -393,6 +425,15 @@ class KinematicController:
             errors=result.errors, q=result.q.copy(), v=v, left_sole=left, right_sole=right,
             left_on_ground=feet["left"].on_ground, right_on_ground=feet["right"].on_ground,
             ik_iterations=result.iterations, phase_agrees=agrees)
+
+
+def _turned(feedback: SupportFeedback | None, heading: HeadingCorrection) -> SupportFeedback | None:
+    """The feedback's horizontal vectors in the IK's world (the stabiliser uses differences only:
+    a rotation suffices)."""
+    if feedback is None or heading.yaw_rad == 0.0:
+        return feedback
+    return replace(feedback, **{name: heading.vector(getattr(feedback, name)) for name in
+                                ("com_position_m", "cop_m", "zmp_ref_m", "com_ref_position_m")})
 
 
 def _flat_pose(sole: pin.SE3) -> FootPose:

@@ -30,6 +30,8 @@ class SupportFeedback:
     cop_m: np.ndarray            # measured centre of pressure; NaN in flight
     zmp_ref_m: np.ndarray        # the MPC's ZMP; NaN in flight
     com_ref_position_m: np.ndarray   # the MPC's CoM at the same instant
+    # measured yaw of the (left, right) sole, NaN for a sole off the ground (heading correction)
+    sole_yaw_rad: tuple[float, float] = (float("nan"), float("nan"))
 
 
 @dataclass(frozen=True)

@@ -37,6 +37,8 @@ class Measurement:
     fall_time_s: float | None
     overhang_contact: bool                # some link touched an overhang since the last measure()
     sole_contact: bool                    # a sole touched the ground in a physics step since the last measure()
+    left_sole_yaw_rad: float = float("nan")    # the sole's heading about z; NaN while it has no contact
+    right_sole_yaw_rad: float = float("nan")
 
     @property
     def total_force_N(self) -> float:

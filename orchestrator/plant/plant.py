@@ -232,7 +232,16 @@ class PybulletPlant:
             right_contact=contacts.right_force_N > CONTACT_FORCE_MIN_N,
             zmp_m=frozen(contacts.zmp_m), fallen=bool(self._fall_reason),
             fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang,
-            sole_contact=sole_contact)
+            sole_contact=sole_contact,
+            left_sole_yaw_rad=self._sole_yaw_rad("left") if contacts.left_force_N > CONTACT_FORCE_MIN_N else math.nan,
+            right_sole_yaw_rad=self._sole_yaw_rad("right") if contacts.right_force_N > CONTACT_FORCE_MIN_N
+            else math.nan)
+
+    def _sole_yaw_rad(self, side: str) -> float:
+        """Heading of a foot link about world z: the angle of its x axis projected on the ground."""
+        quat = self.client.getLinkState(self.body.body_id, self.body.foot_links[side])[5]
+        x_axis = np.array(self.client.getMatrixFromQuaternion(quat)).reshape(3, 3)[:, 0]
+        return math.atan2(x_axis[1], x_axis[0])
 
     def real_time_factor(self) -> float:
         """Simulated time over wall time since the last reset (> 1: faster than real time)."""

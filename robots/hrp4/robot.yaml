@@ -71,3 +71,9 @@ run_stabiliser:
   zmp_gain_per_s: 2.0
   leak_s: 0.4
   max_offset_m: 0.05
+# Heading correction (fmus/kinematics/heading.py): on the single supports of a plan that runs, the
+# measured yaw of the stance sole against its landed pose (the robot turned away from the plan)
+# is filtered with this time constant and taken out of the IK's targets, so that the next
+# footstep lands where and as planned. Without it the running robot turned by up to 12 deg in
+# 5 s and drifted 0.9 m sideways (stairs_walk_run).
+heading_time_constant_s: 0.1

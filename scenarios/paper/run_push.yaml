@@ -13,11 +13,12 @@
 # 0.13 m/s forward); the lateral kinematic box leaves +/-0.06 m of footstep adaptation.
 #
 # In PyBullet (README, Physics; --controllers inprocess) the file passes at frictions 0.98-1.02
-# (6.1-6.2 m); with --set mpc.footstep_adaptation=false four of those five runs pass too and one
-# falls at 7.7 s. On the model plant the file passes, and fails without adaptation.
+# (6.28-6.35 m); with --set mpc.footstep_adaptation=false those five runs pass too: the stiff
+# stance leg absorbs the pushes and the MPC, open loop horizontally, does not see them. On the
+# model plant the file passes, and fails without adaptation.
 #
 # Criteria (what a correct gait meets and a broken one does not):
-# - no_fall: withstands both pushes to the end (without footstep adaptation it falls).
+# - no_fall: withstands both pushes to the end (on the model plant, without footstep adaptation it falls).
 # - min_progress_m 6.0: as run_flat (the plan ends standing at x = 6.8 m); the pushes are
 #   mostly lateral, so a recovering robot loses little forward progress.
 # - max_com_height_error_m 0.18: as run_flat (0.121 m on the VH-IP model), with 2 cm more

@@ -28,11 +28,13 @@
 # stance and rear ankles meet their -56.7 deg dorsiflexion limit.
 # In PyBullet (--controllers inprocess, friction 1) the robot walks up, over the top, down and
 # under the overhang to the switch at 16 s (no overhang contact) and runs to the end without a
-# fall, 17.0 m, but at most 0.98 m/s over 1 s: max_speed_error_mps fails (README "Physics").
-# This plan's running strides are long (0.49 m in 0.43 s steps with T_bar 0.9 s) and run better
-# with the MPC's vertical state open loop: with the default running_stance_vz_gain 0.6 the runs
-# at frictions 0.98-1.02 fall at 29.0, 13.2, 19.6, 21.7 and 14.5 s, without it at 29.1, 13.2,
-# (none), 27.4 and 14.5 s (two of them on the stairs, before the switch).
+# fall at 1.10 m/s: 18.58 m, every criterion met (README "Physics"); the heading correction
+# (robots/hrp4/robot.yaml heading_time_constant_s) keeps it on its line: without it the robot
+# turned by 12 deg, drifted 0.9 m sideways and ran at 0.93 m/s. Fragile: at frictions 0.98,
+# 0.99, 1.01, 1.02 it passes, falls at 13.2 s (walking), falls at 18.2 s and falls at 14.5 s
+# (walking). This plan's running strides are long (0.49 m in 0.43 s steps with T_bar 0.9 s)
+# and run better with the MPC's vertical state open loop: with the default
+# running_stance_vz_gain 0.6 the runs at frictions 0.98, 1.0, 1.01 fall at 18.8, 19.2, 18.6 s.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: stairs, crouch and walk-to-run transition without a fall,
