@@ -12,7 +12,7 @@ from ismpc.fmus.common.errors import ConfigError, IsmpcError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.fmi_kinematics_io import make_controller, start_com, start_soles
 from ismpc.fmus.fmi_plan_codec import N_PLAN
-from ismpc.fmus.kinematics import PhaseInfo
+from ismpc.fmus.kinematics import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.fmus.mpc import ComState, VhipPlant
 from ismpc.fmus.mpc.params import MpcParams
@@ -23,6 +23,7 @@ from ismpc.orchestrator.cosim import CosimError, FmuChain, built_fmu_dir
 from ismpc.orchestrator.cosim_params import check_fmu_parameters, kinematics_parameters
 from ismpc.orchestrator.cosim_plan import plan_changed
 from ismpc.orchestrator.cosim_slave import FmuInstance
+from ismpc.orchestrator.plants import initial_feet
 from ismpc.orchestrator.scenario import load_scenario, parse_scenario
 
 DELTA_S = 0.01
@@ -127,6 +128,54 @@ def test_the_kinematics_fmu_gives_the_core_joint_targets():
         _closed_loop(chain, cfg, 1.6, compare)
     assert worst[0] <= 1e-9
     assert len(lifted) > 20 and max(lifted) > 0.02
+
+
+RUN_THEN_STOP = """name: run_stop
+robot: hrp4
+duration_s: 4.0
+com_height_m: 0.70
+footsteps:
+  - {x_m: 0.15, y_m:  0.09, single_support_s: 0.5, transition_s: 0.2, mode: walk}
+  - {x_m: 0.45, y_m: -0.09, single_support_s: 0.3, transition_s: 0.15, mode: run}
+  - {x_m: 0.75, y_m:  0.09, single_support_s: 0.3, transition_s: 0.15, mode: run}
+  - {x_m: 1.05, y_m: -0.09, single_support_s: 0.4, transition_s: 0.2, mode: walk}
+  - {x_m: 1.25, y_m:  0.09, single_support_s: 0.5, transition_s: 0.2, mode: walk}
+planner: {foot_distance_m: 0.18}
+mpc: {lateral_displacement_m: 0.18}
+"""
+
+
+def test_the_kinematics_fmu_keeps_running_through_the_stop_after_a_run():
+    """Paper 7.2's stop, short (a walking step, two running steps, two walking steps) on the
+    point mass: kinematics.fmu sees the planner's window, which from the first walking step
+    after the run (3.3 s) holds no running footstep; the in-process controller of the physics
+    plant sees the whole plan. Both run that stop as the end of a run (trunk upright, the arm
+    swing's shoulders, the running stabiliser): the same joint targets."""
+    cfg = resolve(parse_scenario(RUN_THEN_STOP))
+    inproc = InProcessChain(cfg)
+    f0 = inproc.plan.footsteps[0]
+    ctrl = KinematicController.from_robot(cfg.robot, cfg.swing_height_m, DELTA_S, terrain=cfg.scenario.terrain)
+    feet = initial_feet(inproc.plan, cfg.planner.foot_distance_m)
+    ctrl.reset(feet["left"], feet["right"], com_position_m=np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]))
+    plant = VhipPlant(np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]), np.zeros(3), cfg.mpc.mass_kg)
+    worst, after_run = 0.0, 0
+    with FmuChain(cfg) as chain:
+        for k in range(int(round(4.0 / DELTA_S))):
+            t = round(k * DELTA_S, 9)
+            a, _ = inproc.tick(t, plant.state())
+            b, _ = chain.tick(t, plant.state())
+            j = a.next_footstep_index
+            row = {int(i): r for i, r in zip(a.footstep_indices, a.footsteps_m)}.get(j)
+            nxt = None if row is None else FootPose(*row, inproc.plan.footsteps[j].slope_rad)
+            ref = ctrl.step(round(t + DELTA_S, 9), a.com_position_m, a.com_velocity_mps, inproc.plan, nxt,
+                            PhaseInfo(a.phase, a.support_side if a.support_side != "none" else "both",
+                                      a.phase_time_left_s))
+            q = chain.joint_targets(t, b)
+            worst = max(worst, max(abs(q[n] - ref.joint_positions_rad[n]) for n in q))
+            after_run += all(f.mode == "walk" for f in chain.plan.footsteps)
+            plant.apply(a)
+    assert after_run > 50 and not plant.fell(a)
+    assert worst <= 1e-9
 
 
 def test_fmu_call_failures_name_the_fmu_the_call_and_the_time():

@@ -61,6 +61,7 @@ class ControllerState:
     lean_rad: float = 0.0               # forward lean of the chest (crouch) given to the IK last tick
     com_offset_m: np.ndarray = field(default_factory=lambda: np.zeros(2))   # stabiliser's CoM shift
     heading: HeadingCorrection = HeadingCorrection()   # plan world -> IK world (heading)
+    ran: bool = False                   # a running footstep of a plan given has started
 
 
 @dataclass(frozen=True)
@@ -260,7 +261,11 @@ class KinematicController:
         schedule = gait_schedule(plan, t_s)
         if next_footstep is not None and not isinstance(next_footstep, FootPose):
             next_footstep = FootPose(*(float(v) for v in next_footstep))
-        plan_runs = any(step.mode == "run" for step in plan.footsteps)
+        # a plan that runs, or ran: the stop after a run too, also from a window of the plan
+        # that starts past its running footsteps (the kinematics FMU's)
+        self.state.ran = self.state.ran or any(step.mode == "run" and step.start_s <= t_s + 1e-9
+                                               for step in plan.footsteps)
+        plan_runs = self.state.ran or any(step.mode == "run" for step in plan.footsteps)
         heading = self._heading(t_s, plan_runs, schedule, feedback)
         com_ref_position_m = heading.point(com_ref_position_m)
         com_ref_velocity_mps = heading.vector(com_ref_velocity_mps)

@@ -87,7 +87,9 @@ class IsmpcKinematics(Fmi2Slave):
         if key != self._plan_key:
             self._plan, self._plan_key = decode_plan(v), key
         com_m, com_mps = com_reference(v)
-        t_s = (round(current_time / delta) + 1) * delta
+        # the time the in-process plant gives the controller, round(t + delta, 9), to the bit:
+        # k delta alone differs from it in the last bit at some k (35 * 0.01 s)
+        t_s = round((round(current_time / delta) + 1) * delta, 9)
         out = self._ctrl.step(t_s, com_m, com_mps, self._plan, next_footstep(v), phase_info(v),
                               support_feedback(v, delta))
         v.update(output_values(out, self._robot))

@@ -86,7 +86,9 @@ class IsmpcMpc(Fmi2Slave):
         key = tuple(value for name, value in v.items() if name.startswith(_PLAN_PREFIX))
         if key != self._plan_key:
             self._plan, self._plan_key = decode_plan(v), key
-        out = self._mpc.step(tick * delta, self._com, self._plan, swing_foot_xy(v))
+        # the runner's tick time round(k delta, 9) to the bit: k delta alone differs from it in
+        # the last bit at some k (35 * 0.01 s), which a physics plant grows into another run
+        out = self._mpc.step(round(tick * delta, 9), self._com, self._plan, swing_foot_xy(v))
         self._com = predicted_com(out)
         v.update(output_values(out, v, self._mpc.state.fallbacks, self._mpc.state.ticks))
         return True
