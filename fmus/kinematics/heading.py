@@ -33,8 +33,10 @@ class HeadingCorrection:
     pivot_plan_m: tuple[float, float] = (0.0, 0.0)
     pivot_ik_m: tuple[float, float] = (0.0, 0.0)
 
-    def _rotate(self, xy: np.ndarray, sign: float) -> np.ndarray:
-        c, s = math.cos(self.yaw_rad), math.sin(sign * -self.yaw_rad)
+    @staticmethod
+    def _rotate(xy: np.ndarray, angle_rad: float) -> np.ndarray:
+        """xy (x, y) turned by angle_rad about z."""
+        c, s = math.cos(angle_rad), math.sin(angle_rad)
         return np.array([c * xy[0] - s * xy[1], s * xy[0] + c * xy[1]])
 
     def point(self, p: np.ndarray) -> np.ndarray:
@@ -43,7 +45,7 @@ class HeadingCorrection:
         if self.yaw_rad == 0.0 and self.pivot_plan_m == self.pivot_ik_m:
             return p
         out = p.copy()
-        out[:2] = np.asarray(self.pivot_ik_m) + self._rotate(p[:2] - np.asarray(self.pivot_plan_m), 1.0)
+        out[:2] = np.asarray(self.pivot_ik_m) + self._rotate(p[:2] - np.asarray(self.pivot_plan_m), -self.yaw_rad)
         return out
 
     def vector(self, v: np.ndarray) -> np.ndarray:
@@ -52,7 +54,7 @@ class HeadingCorrection:
         if self.yaw_rad == 0.0:
             return v
         out = v.copy()
-        out[:2] = self._rotate(v[:2], 1.0)
+        out[:2] = self._rotate(v[:2], -self.yaw_rad)
         return out
 
     def pose(self, pose: FootPose) -> FootPose:
@@ -65,7 +67,7 @@ class HeadingCorrection:
     def inverse_point(self, p_ik: np.ndarray) -> np.ndarray:
         """An IK-world point (x, y) in the plan's world."""
         p_ik = np.asarray(p_ik, dtype=float)[:2]
-        return np.asarray(self.pivot_plan_m) + self._rotate(p_ik - np.asarray(self.pivot_ik_m), -1.0)
+        return np.asarray(self.pivot_plan_m) + self._rotate(p_ik - np.asarray(self.pivot_ik_m), self.yaw_rad)
 
     def toward(self, measured_yaw_error_rad: float, stance_ik_m: np.ndarray, dt_s: float,
                time_constant_s: float) -> HeadingCorrection:
