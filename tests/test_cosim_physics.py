@@ -96,16 +96,18 @@ def test_the_kinematics_fmu_applies_the_running_stabiliser_as_in_process():
 
 
 def test_ismpc_run_through_the_fmus_is_the_in_process_run_to_the_bit(tmp_path):
-    """1.2 s of paper 7.2 through the runner (PyBullet, the MPC on its own model), by both
+    """3.2 s of paper 7.2 through the runner (PyBullet, the MPC on its own model), by both
     routes: the FMUs run the same cores in this process on the same values, each tick at the
     time the runner gives it (t = round(k delta, 9), which k delta misses by its last bit at
     some k, 0.35 s the first), so the two runs' MPC outputs, joint targets and plant states are
     equal to the bit. The physics grows a difference of one rounding: through the weight shift
-    and the first step it is 1e-6 m in the CoM at 1 s, and the run falls at its end."""
+    and the first step it is 1e-6 m in the CoM at 1 s, and the run falls at its end. The time
+    compared reaches the first running steps (from 2.4 s): flights, and on their supports the
+    running stabiliser and the heading correction fed by the measured CoP and sole yaws."""
     from ismpc.orchestrator.log import read_log
     from ismpc.orchestrator.runner import run_scenario
 
-    seconds, delta = 1.2, 0.01
+    seconds, delta = 3.2, 0.01
     assert any(k * delta != round(k * delta, 9) for k in range(int(round(seconds / delta))))
     scenario = replace(load_scenario(RUN_FLAT), duration_s=seconds)
     logs = {}
@@ -118,9 +120,8 @@ def test_ismpc_run_through_the_fmus_is_the_in_process_run_to_the_bit(tmp_path):
                "/kinematics/command": ("joint_targets_rad",),
                "/plant/state": ("com_position_m", "com_velocity_mps", "joint_positions_rad")}
     for topic, names in checked.items():
-        assert len(a[topic]) == len(b[topic]) == 120
+        assert len(a[topic]) == len(b[topic]) == 320
         for (ta, pa), (tb, pb) in zip(a[topic], b[topic]):
             assert ta == tb and all(pa[n] == pb[n] for n in names), (topic, ta)
-    # the compared time holds the first step: a single support, then the landing (1.0 s)
-    assert [p["phase"] for _, p in a["/mpc/output"]][-1] == "single"
-    assert {p["phase"] for _, p in a["/mpc/output"]} == {"double", "single"}
+    # the compared time holds the first step and the first running steps with their flights
+    assert {p["phase"] for _, p in a["/mpc/output"]} == {"double", "single", "flight"}
