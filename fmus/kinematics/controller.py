@@ -8,7 +8,9 @@ with the mean yaw of the feet, the torso too except in a crouch, where the chest
 forward with the depth of the plan's reference CoM height (``crouch``); the joints are
 pulled toward the initial posture in the null space of the tasks, and a few IK
 iterations (``ik``) per tick give the joint targets. The rear foot lifts its heel
-before a step down or in a deep crouch (``toe_off``).
+before a step down or in a deep crouch (``toe_off``). On a plan that runs, the measured CoP
+shifts the CoM target (``stabiliser``) and the measured stance-sole yaw turns the targets back
+to the plan's heading (``heading``).
 """
 from __future__ import annotations
 

@@ -12,6 +12,8 @@ as the plan has it.
 The map from the plan's world to the IK's is p -> pivot_ik + R(-E) (p - pivot_plan), yaw ->
 yaw - E. E follows the measurement with a first-order filter (time constant time_constant_s);
 each update pivots about the stance foot's IK position so that the map stays continuous there.
+The swing's terrain clearance is still looked up at the IK-world positions, a few centimetres
+from the plan's for the angles met (up to 5 deg over a 0.5 m stride).
 """
 from __future__ import annotations
 
