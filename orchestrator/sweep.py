@@ -23,9 +23,10 @@ than of the start:
   flight_com_z_gain, FLIGHT_COM_Z_GAIN = 0.3; orchestrator/mpc_state.py), beside the default
   pull of its vertical velocity on running stances (running_stance_vz_gain 0.6): with the MPC
   open loop the robot lands 70-80 ms late in every stance at 1.6 m/s (its take-off is faster
-  upward than the MPC's, its apex higher) and runs at about 0.78 of the command; with both the
-  landings come within 10-20 ms of the plan and the robot runs at 0.92-0.94 of it; with the
-  stance feedback alone it falls at 7 s. `--set plant.flight_com_z_gain=0` sweeps without it.
+  upward than the MPC's, its apex higher) and runs at about 0.87 of the command (0.78 before the
+  heading correction); with both the landings come within 10-20 ms of the plan and the robot
+  runs at 0.96 of it (tests/test_physics_fast_run.py); with the stance feedback alone it falls
+  at 7 s. `--set plant.flight_com_z_gain=0` sweeps without it.
 
 A speed passes when every one of its runs covers DISTANCE_M without a fall (runs are chaotic:
 a 1 % friction change can flip one run). The robot runs slower than commanded, so each run also

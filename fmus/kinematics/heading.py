@@ -35,6 +35,10 @@ class HeadingCorrection:
     pivot_plan_m: tuple[float, float] = (0.0, 0.0)
     pivot_ik_m: tuple[float, float] = (0.0, 0.0)
 
+    @property
+    def is_identity(self) -> bool:
+        return self.yaw_rad == 0.0 and self.pivot_plan_m == self.pivot_ik_m
+
     @staticmethod
     def _rotate(xy: np.ndarray, angle_rad: float) -> np.ndarray:
         """xy (x, y) turned by angle_rad about z."""
@@ -44,7 +48,7 @@ class HeadingCorrection:
     def point(self, p: np.ndarray) -> np.ndarray:
         """A plan-world point (x, y[, z]) in the IK's world (z unchanged)."""
         p = np.asarray(p, dtype=float)
-        if self.yaw_rad == 0.0 and self.pivot_plan_m == self.pivot_ik_m:
+        if self.is_identity:
             return p
         out = p.copy()
         out[:2] = np.asarray(self.pivot_ik_m) + self._rotate(p[:2] - np.asarray(self.pivot_plan_m), -self.yaw_rad)
@@ -61,7 +65,7 @@ class HeadingCorrection:
 
     def pose(self, pose: FootPose) -> FootPose:
         """A plan-world sole pose in the IK's world."""
-        if self.yaw_rad == 0.0 and self.pivot_plan_m == self.pivot_ik_m:
+        if self.is_identity:
             return pose
         x, y = self.point(np.array([pose.x_m, pose.y_m]))
         return replace(pose, x_m=float(x), y_m=float(y), yaw_rad=pose.yaw_rad - self.yaw_rad)

@@ -218,6 +218,8 @@ class PybulletPlant:
         contacts = summarize_contacts(c.getContactPoints(bodyA=body.body_id), body, self.world)
         overhang = self._overhang or contacts.overhang
         on_ground_N = contacts.left_force_N + contacts.right_force_N
+        left_contact, right_contact = (force_N > CONTACT_FORCE_MIN_N
+                                       for force_N in (contacts.left_force_N, contacts.right_force_N))
         sole_contact = self._sole_contact or on_ground_N > CONTACT_FORCE_MIN_N
         self._overhang = self._sole_contact = False
         return Measurement(
@@ -228,14 +230,12 @@ class PybulletPlant:
             joint_positions_rad={n: s[0] for n, s in zip(names, states)},
             joint_velocities_radps={n: s[1] for n, s in zip(names, states)},
             left_force_N=contacts.left_force_N, right_force_N=contacts.right_force_N,
-            left_contact=contacts.left_force_N > CONTACT_FORCE_MIN_N,
-            right_contact=contacts.right_force_N > CONTACT_FORCE_MIN_N,
+            left_contact=left_contact, right_contact=right_contact,
             zmp_m=frozen(contacts.zmp_m), fallen=bool(self._fall_reason),
             fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang,
             sole_contact=sole_contact,
-            left_sole_yaw_rad=self._sole_yaw_rad("left") if contacts.left_force_N > CONTACT_FORCE_MIN_N else math.nan,
-            right_sole_yaw_rad=self._sole_yaw_rad("right") if contacts.right_force_N > CONTACT_FORCE_MIN_N
-            else math.nan)
+            left_sole_yaw_rad=self._sole_yaw_rad("left") if left_contact else math.nan,
+            right_sole_yaw_rad=self._sole_yaw_rad("right") if right_contact else math.nan)
 
     def _sole_yaw_rad(self, side: str) -> float:
         """Heading of a foot link about world z: the angle of its x axis projected on the ground."""
