@@ -9,6 +9,7 @@ joint of every robot.
 """
 from __future__ import annotations
 
+import math
 from typing import Any, Mapping
 
 import numpy as np
@@ -87,9 +88,9 @@ INPUTS = (
            unit="s", start=0.0),
     *(FmiVar(f"zmp_{a}_m", "Real", "input", f"MPC ZMP over [t, t + delta), {a} (NaN in flight): "
              f"the running stabiliser's reference", unit="m", start=0.0) for a in "xy"),
-    FmiVar("use_support_feedback", "Boolean", "input", "true: measured_com_*, measured_cop_* and "
-           "measured_*_sole_yaw_rad hold the plant's measurement at t (the running stabiliser and the "
-           "heading correction use them)", start=False),
+    FmiVar("use_support_feedback", "Boolean", "input", "true: measured_com_*, measured_cop_*, "
+           "measured_*_sole_yaw_rad and measured_*_sole_*_m hold the plant's measurement at t (the "
+           "running stabiliser and the heading correction use them)", start=False),
     *(FmiVar(f"measured_com_{a}_m", "Real", "input", f"measured CoM at t, {a}", unit="m", start=0.0)
       for a in "xy"),
     *(FmiVar(f"measured_cop_{a}_m", "Real", "input", f"measured centre of pressure at t, {a} (NaN: "
@@ -98,6 +99,10 @@ INPUTS = (
              f"at t (NaN: no contact), given with use_support_feedback: the heading correction", unit="rad",
              start=0.0)
       for side in ("left", "right")),
+    *(FmiVar(f"measured_{side}_sole_{a}_m", "Real", "input", f"measured position of the {side} sole "
+             f"centre at t, {a} (NaN: no contact), given with use_support_feedback: the heading "
+             f"correction's anchor", unit="m", start=0.0)
+      for side in ("left", "right") for a in "xy"),
     *plan_variables("input"),
 )
 
@@ -188,7 +193,9 @@ def support_feedback(values: Mapping[str, Any], delta_s: float) -> SupportFeedba
 
     return SupportFeedback(xy0("measured_com_"), xy0("measured_cop_"), xy0("zmp_"),
                            com_m - delta_s * com_mps,
-                           (float(values["measured_left_sole_yaw_rad"]), float(values["measured_right_sole_yaw_rad"])))
+                           (float(values["measured_left_sole_yaw_rad"]), float(values["measured_right_sole_yaw_rad"])),
+                           tuple((float(values[f"measured_{side}_sole_x_m"]), float(values[f"measured_{side}_sole_y_m"]),
+                                  math.nan) for side in ("left", "right")))
 
 
 def phase_info(values: Mapping[str, Any]) -> PhaseInfo:

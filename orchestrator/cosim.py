@@ -240,7 +240,10 @@ class FmuChain:
                                **{f"measured_com_{a}_m": float(com[i]) for i, a in enumerate("xy")},
                                **{f"measured_cop_{a}_m": float(cop[i]) for i, a in enumerate("xy")},
                                **{f"measured_{side}_sole_yaw_rad": float(yaw)
-                                  for side, yaw in zip(("left", "right"), feedback.sole_yaw_rad)}})
+                                  for side, yaw in zip(("left", "right"), feedback.sole_yaw_rad)},
+                               **{f"measured_{side}_sole_{a}_m": float(position[i])
+                                  for side, position in zip(("left", "right"), feedback.sole_position_m)
+                                  for i, a in enumerate("xy")}})
         self._step("kinematics", t_s)
         return self._joints()
 

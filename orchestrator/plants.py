@@ -148,7 +148,8 @@ class PybulletPhysicsPlant:
         m, delta = self._last, self.cfg.mpc.delta_s
         return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
                                out.com_position_m - delta * out.com_velocity_mps,
-                               (m.left_sole_yaw_rad, m.right_sole_yaw_rad))
+                               (m.left_sole_yaw_rad, m.right_sole_yaw_rad),
+                               (m.left_sole_position_m, m.right_sole_position_m))
 
     def close(self) -> None:
         self.sim.close()

@@ -256,7 +256,9 @@ FEEDBACK_PORTS = (Port("use_support_feedback", "Boolean", "output",
                   *(_real(f"measured_cop_{a}_m", f"plant centre of pressure at t, {a}, m (NaN: no "
                           f"contact)") for a in "xy"),
                   *(_real(f"measured_{side}_sole_yaw_rad", f"plant {side} sole heading at t, rad (NaN: no "
-                          f"contact)") for side in ("left", "right")))
+                          f"contact)") for side in ("left", "right")),
+                  *(_real(f"measured_{side}_sole_{a}_m", f"plant {side} sole centre at t, {a}, m (NaN: no "
+                          f"contact)") for side in ("left", "right") for a in "xy"))
 
 
 def _plan_connections(target: str) -> list[Connection]:

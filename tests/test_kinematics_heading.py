@@ -100,3 +100,57 @@ def test_a_turned_stance_sole_turns_the_landing_back_to_the_plan():
     for tc, error in ((None, 0.1), (0.1, 0.0)):
         stance, landed, _ = _landing(tc, error)
         assert (landed.x_m, landed.y_m, landed.yaw_rad) == pytest.approx((steps[2].x_m, steps[2].y_m, 0.0), abs=1e-9)
+
+
+def test_the_anchor_takes_the_measured_stance_position_to_the_stance_foot_of_the_ik():
+    stance_ik, measured = np.array([2.0, -0.1]), np.array([1.97, -0.09])
+    h = HeadingCorrection().toward(0.0, stance_ik, 0.01, 0.01, measured)    # fully applied
+    assert h.point(np.array([*measured, 0.4])) == pytest.approx([*stance_ik, 0.4])
+    # a plan point goes where the real robot, standing on the measured sole, must reach for it
+    p = np.array([2.3, 0.1])
+    assert h.point(p) == pytest.approx(p + stance_ik - measured)
+    # filtered: a quarter of the way when dt is a quarter of the time constant
+    h4 = HeadingCorrection().toward(0.0, stance_ik, 0.01, 0.04, measured)
+    assert np.asarray(h4.pivot_plan_m) == pytest.approx(stance_ik + 0.25 * (measured - stance_ik))
+
+
+def _anchored_landing(step_index, offset_m):
+    """As _landing, with no turn: while the foot of footstep step_index stands on its single support,
+    the plant reports that sole offset_m (x, y) from its landed pose. Returns the next footstep's
+    touchdown pose (IK world) and the plan's footsteps."""
+    controller = KinematicController.from_robot(load_robot("hrp4"), swing_height_m=0.05,
+                                                heading_time_constant_s=0.1)
+    start = controller.reset()
+    com0 = controller.ik.kinematics(start.q, jacobians=False).com_m
+    plan = _running_plan(start.left_sole, start.right_sole, com0[2])
+    steps = plan.footsteps
+    stance, landing = steps[step_index], steps[step_index + 1]
+    out = None
+    for k in range(1, int(round(landing.start_s / controller.delta_s)) + 1):
+        t = k * controller.delta_s
+        com = com0 + np.array([0.4 * min(max((t - 0.2) / 1.6, 0.0), 1.0), 0.0, -0.02])
+        feedback = None
+        if stance.start_s < t < stance.start_s + stance.single_support_s:
+            foot = controller.state.feet[stance.side].pose
+            sole = (foot.x_m + offset_m[0], foot.y_m + offset_m[1], foot.z_m)
+            nowhere = (math.nan,) * 3
+            feedback = SupportFeedback(com, com.copy(), com.copy(), com,
+                                       (foot.yaw_rad, math.nan) if stance.side == "left" else (math.nan, foot.yaw_rad),
+                                       (sole, nowhere) if stance.side == "left" else (nowhere, sole))
+        out = controller.step(t, com, np.array([0.25, 0.0, 0.0]), plan, feedback=feedback)
+    landed = out.left_sole if landing.side == "left" else out.right_sole
+    return np.array([landed.x_m, landed.y_m]), np.array([landing.x_m, landing.y_m])
+
+
+def test_a_running_stance_sole_off_its_landing_moves_the_next_landing_to_the_plans_in_the_world():
+    offset = np.array([-0.03, 0.01])        # the real sole stands 3 cm behind its IK pose
+    landed, planned = _anchored_landing(1, offset)
+    # in the IK's world the next foot aims offset short of the plan's footstep ...
+    shift = landed - planned
+    # ... which the real robot, whose stance sole is offset from the IK's, reaches at the plan's:
+    # filtered with 0.1 s over the 0.3 s stance, 0.9 .. 1 of the offset is taken out
+    assert shift == pytest.approx(-offset * np.dot(shift, -offset) / np.dot(offset, offset), abs=1e-6)
+    assert 0.9 < np.dot(shift, -offset) / np.dot(offset, offset) <= 1.0
+    # a walking stance (the step before the run) is not anchored: the next foot lands on the plan
+    landed, planned = _anchored_landing(0, offset)
+    assert landed == pytest.approx(planned, abs=1e-9)

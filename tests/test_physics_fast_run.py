@@ -1,12 +1,10 @@
 """Fast running in PyBullet: HRP-4 commanded to 1.6 m/s on flat ground (the sweep-speed scenario).
 
-Through run_scenario(..., plant="pybullet", controllers="inprocess"), friction 1. With the MPC
-open loop (plant.flight_com_z_gain and plant.running_stance_vz_gain 0) the robot's take-off is
-faster upward than the MPC's, its apex higher, and every landing comes 70-80 ms after the plan's:
-it runs at about 0.87 of the command (0.78 before the heading correction, when it also ran off
-its line). With the sweep's flight re-sync (0.3) and the default vertical velocity feedback on
-running stances (0.6) the MPC plans each stance and flight from the vertical motion the robot
-really has, and the robot runs at about 0.96 of the command.
+Through run_scenario(..., plant="pybullet", controllers="inprocess"), friction 1. Each running
+swing lands a few centimetres short of its target; the heading correction's anchor (the stance
+sole's measured position taken as the IK's stance foot) keeps the robot on the plan in the
+world, so it runs at the command: 1.60 m/s, with or without the vertical feedbacks (before the
+anchor: 0.96 of the command with them, 0.87 without, the landings 70-80 ms late).
 """
 from __future__ import annotations
 
@@ -24,11 +22,10 @@ def _run(tmp_path, *overrides):
     return m, run_steady_speed_mps(str(result.run_dir), m["fell_at_s"] is not None)
 
 
-def test_vertical_feedback_keeps_a_fast_run_near_its_command(tmp_path):
-    on, steady_on = _run(tmp_path / "on")
-    assert on["fell_at_s"] is None and on["progress_m"] >= DISTANCE_M
-    assert steady_on >= 0.93 * SPEED_MPS, steady_on             # measured 1.54 m/s
-    assert on["flights_airborne"] + on["flights_landed_early"] >= 0.95 * on["flights"], on
-    off, steady_off = _run(tmp_path / "off", "plant.flight_com_z_gain=0", "plant.running_stance_vz_gain=0")
-    assert off["fell_at_s"] is None
-    assert steady_off <= 0.9 * SPEED_MPS, steady_off            # measured 1.39 m/s
+def test_a_fast_run_keeps_its_commanded_speed_with_and_without_the_vertical_feedbacks(tmp_path):
+    for name, overrides in (("on", ()), ("off", ("plant.flight_com_z_gain=0", "plant.running_stance_vz_gain=0"))):
+        m, steady_mps = _run(tmp_path / name, *overrides)
+        assert m["fell_at_s"] is None and m["progress_m"] >= DISTANCE_M, (name, m)
+        assert steady_mps >= 0.97 * SPEED_MPS, (name, steady_mps)          # measured 1.60 m/s both
+        assert steady_mps <= 1.03 * SPEED_MPS, (name, steady_mps)
+        assert m["flights_airborne"] + m["flights_landed_early"] >= 0.95 * m["flights"], (name, m)

@@ -32,16 +32,21 @@ def test_run_flat_passes_its_criteria_at_three_frictions(tmp_path):
     # keeps the sole from rocking toe -> heel (without it these runs fell at 9.84, 13.34 and
     # 8.27 s); the MPC's vertical velocity pulled to the measured one on running stances
     # (plant.running_stance_vz_gain 0.6) brings the landings within 10-40 ms of the plan (45 ms
-    # late on average without it, 5.8 m covered instead of the 6.0 m asked).
+    # late on average without it). The heading correction's anchor keeps the robot on the plan
+    # in the world: 6.78 m of the 6.8 m planned (6.32 m before it).
+    early = []
     for mu in STABILISED_FRICTIONS:
         result, m = _metrics(tmp_path / str(mu), f"plant.friction={mu}")
         assert result.passed, (mu, result.summary["criteria"])
-        assert m["progress_m"] > 6.0 and m["fell_at_s"] is None, mu
+        assert m["progress_m"] > 6.6 and m["fell_at_s"] is None, mu
         # every flight airborne but for landing feet meeting the ground in the flight's last
         # control period (before the take-off fix: 2 of 17 airborne)
         assert m["flights"] == 20 and m["flights_airborne"] + m["flights_landed_early"] >= 19, (mu, m)
+        early.append(m["flights_landed_early"])
+    # without the vertical feedback the MPC's landings come after the real ones: more flights
+    # end with the landing foot already down (7 of 20 against 1 at friction 1)
     _, off = _metrics(tmp_path / "off", "plant.running_stance_vz_gain=0")
-    assert off["progress_m"] < 6.0, off["progress_m"]           # 5.80 m: slow without it
+    assert off["flights_landed_early"] > max(early) + 2, (off["flights_landed_early"], early)
 
 
 RUN_PUSH = RUN_FLAT.with_name("run_push.yaml")

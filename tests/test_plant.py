@@ -125,6 +125,19 @@ def test_the_base_below_its_fall_height_is_a_fall(spec):
         assert m.fallen and m.fall_reason.startswith("base")
 
 
+def test_a_sole_off_the_ground_has_no_measured_pose(spec):
+    with PybulletPlant(spec) as plant:
+        plant.step(0.3)
+        assert all(math.isfinite(v) for v in plant.measure().left_sole_position_m)
+        base, quat = plant.client.getBasePositionAndOrientation(plant.body.body_id)
+        plant.client.resetBasePositionAndOrientation(plant.body.body_id, np.add(base, [0, 0, 0.2]), quat)
+        plant.step(0.02)                  # falling from 0.2 m: 0.064 s to touch down
+        m = plant.measure()
+        assert not (m.left_contact or m.right_contact)
+        for value in (*m.left_sole_position_m, *m.right_sole_position_m, m.left_sole_yaw_rad):
+            assert math.isnan(value)
+
+
 def test_a_short_drop_lands_on_the_feet_without_a_fall(spec):
     with PybulletPlant(spec) as plant:
         plant.reset(lift_m=0.02)
@@ -185,6 +198,11 @@ def test_the_robot_starts_on_a_raised_patch_with_its_heading(spec):
         m = plant.measure()
         assert not m.fallen
         assert m.total_force_N == pytest.approx(spec.mass_kg * GRAVITY_MPS2, rel=0.05)
+        # the soles on the ground are measured where they stand, heading +y
+        for measured, sole, yaw in ((m.left_sole_position_m, left, m.left_sole_yaw_rad),
+                                    (m.right_sole_position_m, right, m.right_sole_yaw_rad)):
+            np.testing.assert_allclose(measured, sole, atol=2e-3)
+            assert yaw == pytest.approx(math.pi / 2, abs=0.01)
 
 
 def test_overhang_contact_is_detected_when_the_head_touches_it(spec):

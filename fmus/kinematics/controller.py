@@ -268,7 +268,7 @@ class KinematicController:
         self.state.ran = self.state.ran or any(step.mode == "run" and step.start_s <= t_s + 1e-9
                                                for step in plan.footsteps)
         plan_runs = self.state.ran or any(step.mode == "run" for step in plan.footsteps)
-        heading = self._heading(t_s, plan_runs, schedule, feedback)
+        heading = self._heading(t_s, plan_runs, schedule, feedback, plan)
         com_ref_position_m = heading.point(com_ref_position_m)
         com_ref_velocity_mps = heading.vector(com_ref_velocity_mps)
         poses, twists, weights = {}, {}, {"left": 1.0, "right": 1.0}
@@ -334,8 +334,8 @@ class KinematicController:
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
 
-    def _heading(self, t_s: float, plan_runs: bool, schedule, feedback: SupportFeedback | None
-                 ) -> HeadingCorrection:
+    def _heading(self, t_s: float, plan_runs: bool, schedule, feedback: SupportFeedback | None,
+                 plan: Plan) -> HeadingCorrection:
         """The heading correction at t_s: on the single support of a plan that runs, filtered
         toward the measured yaw of the stance sole against its landed pose; held otherwise
         (the identity without a heading time constant, and for a walking plan)."""
@@ -347,9 +347,14 @@ class KinematicController:
             measured = float(feedback.sole_yaw_rad[0 if side == "left" else 1])
             if math.isfinite(measured):
                 foot = self.state.feet[side].pose
+                # a stance reached by a flight also anchors the IK's world at the measured sole
+                position = np.asarray(feedback.sole_position_m[0 if side == "left" else 1], dtype=float)[:2]
+                steps = plan.footsteps
+                stance_runs = schedule.step_index < len(steps) and steps[schedule.step_index].mode == "run"
+                anchor = position if stance_runs and np.all(np.isfinite(position)) else None
                 self.state.heading = self.state.heading.toward(
                     measured - foot.yaw_rad, np.array([foot.x_m, foot.y_m]), max(t_s - self.state.t_s, 0.0),
-                    self.heading_time_constant_s)
+                    self.heading_time_constant_s, anchor)
         return self.state.heading
 
     def _stabilised(self, t_s: float, plan_runs: bool, schedule, com_m: np.ndarray,

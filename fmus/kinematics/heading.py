@@ -1,4 +1,4 @@
-"""Heading correction: the yaw the robot has turned away from the plan, taken out of the IK's world.
+"""Heading correction: the yaw and the drift of the robot from the plan, taken out of the IK's world.
 
 The MPC and the plan live in one world; the whole-body IK places the CoM and the feet there and
 the joints copy its posture. A robot that yaws (a foot that slips about its vertical axis, the
@@ -9,11 +9,20 @@ the plan's turned by -E about the stance foot: the swing foot, the CoM and the t
 plan's poses as the real, rotated, robot must reach them, and the next footstep lands where and
 as the plan has it.
 
+A foot also lands off its target (a running swing lands about 3 cm short of it at 0.67 m/s), and
+the IK keeps it where it should have landed: the robot then runs the plan shifted by the sum of
+those errors (0.3 m behind after 5 s of run_flat), which on uneven ground puts its feet on other
+heights than planned. Given the stance sole's measured position, the correction also anchors it:
+the stance foot's IK position is taken to the measured one in the plan's world, so the CoM
+follows the MPC's and the next footstep lands on the plan's, in the world.
+
 The map from the plan's world to the IK's is p -> pivot_ik + R(-E) (p - pivot_plan), yaw ->
 yaw - E. E follows the measurement with a first-order filter (time constant time_constant_s);
-each update pivots about the stance foot's IK position so that the map stays continuous there.
-The swing's terrain clearance is still looked up at the IK-world positions, a few centimetres
-from the plan's for the angles met (up to 5 deg over a 0.5 m stride).
+each update pivots about the stance foot's IK position so that the map stays continuous there,
+and pivot_plan, the plan-world point the stance foot's IK position stands for, follows the
+measured sole position with the same filter. The swing's terrain clearance is still looked up at
+the IK-world positions, a few centimetres from the plan's for the angles met (up to 5 deg over a
+0.5 m stride).
 """
 from __future__ import annotations
 
@@ -76,14 +85,19 @@ class HeadingCorrection:
         return np.asarray(self.pivot_plan_m) + self._rotate(p_ik - np.asarray(self.pivot_ik_m), self.yaw_rad)
 
     def toward(self, measured_yaw_error_rad: float, stance_ik_m: np.ndarray, dt_s: float,
-               time_constant_s: float) -> HeadingCorrection:
+               time_constant_s: float, stance_measured_m: np.ndarray | None = None) -> HeadingCorrection:
         """The correction after dt_s of filtering toward the measured rotation (rad) of the robot
-        from the IK's world, pivoting about the stance foot's IK position (x, y)."""
+        from the IK's world, pivoting about the stance foot's IK position (x, y); with
+        stance_measured_m, the stance sole's measured position (x, y, plan world), the stance foot
+        is also filtered toward being there."""
         if time_constant_s <= 0.0:
             raise ConfigError(f"heading correction time_constant_s = {time_constant_s} s: give a positive time")
         error = math.remainder(measured_yaw_error_rad - self.yaw_rad, math.tau)
         yaw = self.yaw_rad + error * min(1.0, dt_s / time_constant_s)
         pivot_ik = np.asarray(stance_ik_m, dtype=float)[:2]
         pivot_plan = self.inverse_point(pivot_ik)
+        if stance_measured_m is not None:
+            pivot_plan = pivot_plan + (np.asarray(stance_measured_m, dtype=float)[:2] - pivot_plan) * min(
+                1.0, dt_s / time_constant_s)
         return HeadingCorrection(yaw, (float(pivot_plan[0]), float(pivot_plan[1])),
                                  (float(pivot_ik[0]), float(pivot_ik[1])))

@@ -39,6 +39,9 @@ class Measurement:
     sole_contact: bool                    # a sole touched the ground in a physics step since the last measure()
     left_sole_yaw_rad: float = float("nan")    # the sole's heading about z; NaN while it has no contact
     right_sole_yaw_rad: float = float("nan")
+    # the sole frame's origin (world, m); NaN while the sole has no contact
+    left_sole_position_m: tuple[float, float, float] = (float("nan"),) * 3
+    right_sole_position_m: tuple[float, float, float] = (float("nan"),) * 3
 
     @property
     def total_force_N(self) -> float:

@@ -235,13 +235,21 @@ class PybulletPlant:
             fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang,
             sole_contact=sole_contact,
             left_sole_yaw_rad=self._sole_yaw_rad("left") if left_contact else math.nan,
-            right_sole_yaw_rad=self._sole_yaw_rad("right") if right_contact else math.nan)
+            right_sole_yaw_rad=self._sole_yaw_rad("right") if right_contact else math.nan,
+            left_sole_position_m=self._sole_position_m("left") if left_contact else (math.nan,) * 3,
+            right_sole_position_m=self._sole_position_m("right") if right_contact else (math.nan,) * 3)
 
     def _sole_yaw_rad(self, side: str) -> float:
         """Heading of a foot link about world z: the angle of its x axis projected on the ground."""
         quat = self.client.getLinkState(self.body.body_id, self.body.foot_links[side])[5]
         x_axis = np.array(self.client.getMatrixFromQuaternion(quat)).reshape(3, 3)[:, 0]
         return math.atan2(x_axis[1], x_axis[0])
+
+    def _sole_position_m(self, side: str) -> tuple[float, float, float]:
+        """Origin of a sole frame (the URDF's sole link) in the world, m."""
+        frame = self.spec.left_sole_frame if side == "left" else self.spec.right_sole_frame
+        position = self.client.getLinkState(self.body.body_id, self.body.link_index[frame])[4]
+        return tuple(float(v) for v in position)
 
     def real_time_factor(self) -> float:
         """Simulated time over wall time since the last reset (> 1: faster than real time)."""

@@ -75,5 +75,8 @@ run_stabiliser:
 # measured yaw of the stance sole against its landed pose (the robot turned away from the plan)
 # is filtered with this time constant and taken out of the IK's targets, so that the next
 # footstep lands where and as planned. Without it the running robot turned by up to 12 deg in
-# 5 s and drifted 0.9 m sideways (stairs_walk_run).
+# 5 s and drifted 0.9 m sideways (stairs_walk_run). On the single supports of footsteps reached
+# by a flight, the measured stance sole position anchors the IK's world with the same filter
+# (each running swing lands ~3 cm short of its target, and the robot ran the plan shifted by
+# their sum: 0.3 m behind after 5 s of run_flat).
 heading_time_constant_s: 0.1

@@ -28,11 +28,11 @@
 # stance and rear ankles meet their -56.7 deg dorsiflexion limit.
 # In PyBullet (--controllers inprocess, friction 1) the robot walks up, over the top, down and
 # under the overhang to the switch at 16 s (no overhang contact) and runs to the end without a
-# fall at 1.07 m/s: 18.58 m, every criterion met (README "Physics"); the heading correction
-# (robots/hrp4/robot.yaml heading_time_constant_s) keeps it on its line: without it the robot
-# turned by 12 deg, drifted 0.9 m sideways and ran at 0.93 m/s. Fragile: at frictions 0.98,
-# 0.99, 1.01, 1.02 it passes, falls at 13.2 s (walking), falls at 18.2 s and falls at 14.5 s
-# (walking). This plan's running strides are long (0.49 m in 0.43 s steps with T_bar 0.9 s)
+# fall: 19.64 m, every criterion met (README "Physics"); the heading correction
+# (robots/hrp4/robot.yaml heading_time_constant_s) keeps it on its line and on its plan: without
+# it the robot turned by 12 deg, drifted 0.9 m sideways and ran at 0.93 m/s. At frictions 0.98,
+# 0.99, 1.01, 1.02 it passes, falls at 13.2 s (walking, leaving the crouch), passes and falls at
+# 14.5 s (walking). This plan's running strides are long (0.49 m in 0.43 s steps with T_bar 0.9 s)
 # and run better with the MPC's vertical state open loop: with the default
 # running_stance_vz_gain 0.6 the runs at frictions 0.98, 1.0, 1.01 fall at 18.8, 19.2, 18.6 s.
 #
