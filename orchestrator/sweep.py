@@ -23,14 +23,15 @@ than of the start:
   flight_com_z_gain, FLIGHT_COM_Z_GAIN = 0.3; orchestrator/mpc_state.py), beside the default
   pull of its vertical velocity on running stances (running_stance_vz_gain 0.6): with the MPC
   open loop the robot lands 70-80 ms late in every stance at 1.6 m/s (its take-off is faster
-  upward than the MPC's, its apex higher) and runs at about 0.87 of the command (0.78 before the
-  heading correction); with both the landings come within 10-20 ms of the plan and the robot
-  runs at 0.96 of it (tests/test_physics_fast_run.py); with the stance feedback alone it falls
-  at 7 s. `--set plant.flight_com_z_gain=0` sweeps without it.
+  upward than the MPC's, its apex higher); with both the landings come within 10-20 ms of the
+  plan. Before the heading correction's anchor that made the speed: 0.96 of the command with
+  both, 0.87 with neither; since the anchor the robot runs at the command with or without them
+  (1.60 m/s at 1.6, tests/test_physics_fast_run.py). `--set plant.flight_com_z_gain=0` sweeps
+  without it.
 
 A speed passes when every one of its runs covers DISTANCE_M without a fall (runs are chaotic:
-a 1 % friction change can flip one run). The robot runs slower than commanded, so each run also
-reports its steady speed: the mean CoM x speed over the last STEADY_WINDOW_S of the run, when
+a 1 % friction change can flip one run). The robot may run slower than commanded, so each run
+also reports its steady speed: the mean CoM x speed over the last STEADY_WINDOW_S of the run, when
 the command is already at the speed. The top speed is the highest commanded speed that passes
 with every slower speed of the sweep passing too, reported with the steady speed measured there
 (the minimum over the frictions).
