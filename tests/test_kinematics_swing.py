@@ -188,3 +188,35 @@ def test_invalid_swing_timing_and_height_raise():
         plan_swing(LIFTOFF, TARGET, 1.0, 0.9, 0.05)
     with pytest.raises(PlanError, match="negative"):
         plan_swing(LIFTOFF, TARGET, 1.0, 1.5, -0.01)
+
+
+def test_a_running_swing_pitches_toe_down_behind_the_body_and_lands_at_the_target_pitch():
+    from ismpc.fmus.kinematics.swing import PITCH_SET_BY, TOE_DOWN_UNTIL
+    ramp = math.radians(8.0)
+    toe_down = math.radians(10.0)
+    liftoff = FootPose(3.144, 0.125, 0.019, 0.0, ramp)       # leaving a +8 deg ramp
+    target = FootPose(4.002, 0.125, 0.121, 0.0, 0.0)          # for the flat tread above it
+    swing = plan_swing(liftoff, target, 6.70, 7.19, APEX_M, None, 0.5, -0.4, toe_down)
+    span = 7.19 - 6.70
+    slope = np.array([swing.sample(t).pose.slope_rad for t in _times(6.70, 7.19)])
+    # toe-down below the flat of both ends by toe_down, at TOE_DOWN_UNTIL of the swing
+    assert swing.sample(6.70 + TOE_DOWN_UNTIL * span).pose.slope_rad == pytest.approx(-toe_down, abs=1e-9)
+    assert slope.min() == pytest.approx(-toe_down, abs=1e-6)
+    # the landing pitch is set by PITCH_SET_BY of the swing and held to touchdown
+    for t in _times(6.70 + PITCH_SET_BY * span, 7.19, 50):
+        assert swing.sample(t).pose.slope_rad == pytest.approx(0.0, abs=1e-9)
+    # the two parts join smoothly: the slope's finite differences match its rate and its acceleration
+    t, h = 6.70 + TOE_DOWN_UNTIL * span, 1e-6
+    before, after = swing.sample(t - h), swing.sample(t + h)
+    assert after.pose.slope_rad - before.pose.slope_rad == pytest.approx(0.0, abs=1e-9)
+    assert after.velocity[4] - before.velocity[4] == pytest.approx(0.0, abs=1e-4)
+    # re-planned mid-way to the same target, the swing is the same one
+    again = retarget_swing(swing, 6.80, target)
+    for t in _times(6.80, 7.19, 40):
+        assert again.sample(t).pose.slope_rad == pytest.approx(swing.sample(t).pose.slope_rad, abs=1e-9)
+    # a walking swing (no toe-down) goes from one pitch to the other without dipping
+    walk = plan_swing(liftoff, target, 6.70, 7.19, APEX_M)
+    walk_slope = np.array([walk.sample(t).pose.slope_rad for t in _times(6.70, 7.19)])
+    assert walk_slope.min() >= -1e-12 and np.all(np.diff(walk_slope) <= 1e-12)
+    with pytest.raises(PlanError):
+        plan_swing(liftoff, target, 6.70, 7.19, APEX_M, toe_down_rad=-0.1)

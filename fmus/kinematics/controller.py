@@ -104,6 +104,10 @@ SWING_WEIGHT_MIN = 0.05
 SWING_YIELD_UNTIL = 0.4
 SWING_FIRM_FROM = 0.8
 SWING_LEVEL_M = 0.01
+# Toe-down pitch of a swing foot taking off into a flight, while it is behind the body (swing.py):
+# the ankle then stays within its dorsiflexion range (on run_ramps' plan, run on the MPC's own
+# model, the IK missed the rear foot by up to 4.4 cm without it, by 0.7 cm with it).
+RUNNING_SWING_TOE_DOWN_RAD = math.radians(10.0)
 # Fastest change of the chest lean (rad/s): a crouch's lean, 25 deg, builds up over about a step.
 LEAN_RATE_RADPS = 0.5
 
@@ -288,8 +292,10 @@ class KinematicController:
                     # and lands, after the next flight, falling as the body then does (a flight
                     # that ends as high as it began: its vertical velocity mirrored)
                     rise_mps = max(0.0, float(com_ref_velocity_mps[2])) if schedule.phase == "flight" else 0.0
+                    # a running take-off also pitches the rear foot toe-down behind the body
+                    toe_down_rad = RUNNING_SWING_TOE_DOWN_RAD if schedule.phase == "flight" else 0.0
                     foot.swing = plan_swing(start, target, liftoff_s, wanted.touchdown_s, self.swing_height_m,
-                                            self.clearance, rise_mps, -rise_mps)
+                                            self.clearance, rise_mps, -rise_mps, toe_down_rad)
                     foot.on_ground, foot.lifted = False, None
                 elif foot.swing.target != target or abs(foot.swing.touchdown_s - wanted.touchdown_s) > 1e-9:
                     foot.swing = retarget_swing(foot.swing, t_s, target, wanted.touchdown_s)

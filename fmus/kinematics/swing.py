@@ -29,6 +29,14 @@ yaw, slope) is confined to the part of the swing that lets the sole pass a riser
 above the higher tread: it starts later when stepping up close to a riser, ends
 earlier when stepping down; on level ground, or without one, it spans the swing.
 Near a riser the apex may come earlier than half-way when that widens the window.
+
+A running swing (``toe_down_rad`` > 0) pitches the sole toe-down while it is behind the body:
+its slope goes from the lift-off slope to min(lift-off slope, target slope, 0) - toe_down_rad by
+TOE_DOWN_UNTIL of the swing, then to the target slope by PITCH_SET_BY of it (C2, at rest at both
+ends of each part). A rear foot held at the ramp's tilt, or flat, behind a body running at
+1.1 m/s needs more than HRP-4's 56.7 deg of ankle dorsiflexion (with the hip at its 24 deg of
+extension): on run_ramps' plan the IK then missed the swing foot by up to 4.4 cm and gave up
+3 cm of the CoM, on the MPC's own model already. A walking swing keeps one quintic.
 """
 from __future__ import annotations
 
@@ -48,6 +56,10 @@ MIN_RETARGET_S = 1e-4
 # when that lets the horizontal motion start sooner, the forward swing is slower and gentler
 # on the stance foot, whose grip a fast swing of the other leg would break.
 EARLY_APEX_FRACTIONS = (0.4, 0.3)
+# A running swing's toe-down pitch (see the module docstring): reached by this part of the swing,
+# and the landing pitch by the next
+TOE_DOWN_UNTIL = 0.3
+PITCH_SET_BY = 0.8
 
 
 @dataclass(frozen=True)
@@ -104,6 +116,19 @@ class Quintic:
         return p, dp / duration_s, ddp / duration_s**2
 
 
+@dataclass(frozen=True)
+class Piecewise:
+    """Quintics one after the other, each starting where the one before ends."""
+
+    parts: tuple[Quintic, ...]
+
+    def sample(self, t_s: float) -> tuple[float, float, float]:
+        for part in self.parts[:-1]:
+            if t_s < part.t1_s:
+                return part.sample(t_s)
+        return self.parts[-1].sample(t_s)
+
+
 def quintic(t0_s: float, t1_s: float, start: tuple[float, float, float],
             end: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> Quintic:
     """Quintic from (p, v, a) at t0_s to (p, v, a) at t1_s; a non-positive duration gives a constant."""
@@ -143,13 +168,15 @@ class SwingTrajectory:
     liftoff_z_m: float          # ground height the foot left (m)
     apex_z_m: float
     target: FootPose
-    axes: tuple[Quintic, ...]   # x, y, yaw, slope over the remaining swing
+    axes: tuple[Quintic | Piecewise, ...]   # x, y, yaw, slope over the remaining swing
     rise: Quintic               # z up to the apex (constant at apex_z_m after apex_s)
     fall: Quintic               # z from the apex to the target
     move_start_s: float = -math.inf   # horizontal motion window (see the module docstring)
     move_end_s: float = math.inf
     clearance: SoleClearance | None = None
     landing_velocity_z_mps: float = 0.0   # vertical velocity at touchdown (<= 0; 0: at rest)
+    liftoff_slope_rad: float = 0.0        # the ground's slope the foot left (rad)
+    toe_down_rad: float = 0.0             # a running swing's toe-down pitch (rad; 0: none)
 
     def sample(self, t_s: float) -> SwingSample:
         """Pose, velocity and acceleration at t_s (held at the ends outside the swing)."""
@@ -170,7 +197,8 @@ def _unwrap_near(angle_rad: float, reference_rad: float) -> float:
 
 def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_s: float,
                apex_height_m: float, clearance: SoleClearance | None = None,
-               liftoff_velocity_z_mps: float = 0.0, landing_velocity_z_mps: float = 0.0) -> SwingTrajectory:
+               liftoff_velocity_z_mps: float = 0.0, landing_velocity_z_mps: float = 0.0,
+               toe_down_rad: float = 0.0) -> SwingTrajectory:
     """Swing from a foot on the ground at liftoff_s to target at touchdown_s (clearance: the
     terrain under the sole, to pass risers; None: level ground assumed).
 
@@ -185,7 +213,9 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
     leg does not shorten in the air at the end of the flight: a sole coming to rest while the
     body falls at 0.7 m/s swings the legs' pitch angular momentum (about the CoM) by about
     3 kg m^2/s in a flight, which no force can give a body in the air: the whole robot
-    pitches forward instead and lands on its toes."""
+    pitches forward instead and lands on its toes.
+
+    toe_down_rad (>= 0): a running swing's toe-down pitch behind the body (module docstring)."""
     if liftoff_velocity_z_mps < 0.0:
         raise PlanError(f"lift-off velocity {liftoff_velocity_z_mps} m/s points into the ground: give >= 0")
     if landing_velocity_z_mps > 0.0:
@@ -195,6 +225,8 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
                         "the plan's step timing must increase")
     if apex_height_m < 0.0:
         raise PlanError(f"swing apex height {apex_height_m} m is negative: give a height >= 0 m")
+    if toe_down_rad < 0.0:
+        raise PlanError(f"swing toe-down pitch {toe_down_rad} rad is negative: give >= 0")
     rest = np.zeros(5)
     start_velocity = np.array([0.0, 0.0, liftoff_velocity_z_mps, 0.0, 0.0])
     trajectory = SwingTrajectory(
@@ -202,7 +234,8 @@ def plan_swing(liftoff: FootPose, target: FootPose, liftoff_s: float, touchdown_
         apex_height_m=apex_height_m, liftoff_z_m=liftoff.z_m, apex_z_m=liftoff.z_m, target=liftoff,
         axes=(), rise=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)),
         fall=quintic(liftoff_s, liftoff_s, (0, 0, 0), (liftoff.z_m, 0, 0)), clearance=clearance,
-        landing_velocity_z_mps=landing_velocity_z_mps,
+        landing_velocity_z_mps=landing_velocity_z_mps, liftoff_slope_rad=liftoff.slope_rad,
+        toe_down_rad=toe_down_rad,
     )
     best = _replan(trajectory, liftoff_s, liftoff.as_array(), start_velocity, rest, target, touchdown_s,
                    liftoff.z_m)
@@ -264,6 +297,23 @@ def _replan(trajectory: SwingTrajectory, t_s: float, pose: np.ndarray, velocity:
     else:
         axes = tuple(quintic(t_s, move_end_s, (pose[i], velocity[i], acceleration[i]), (goal[i], 0, 0))
                      for i in (0, 1, 3, 4))
+        if trajectory.toe_down_rad > 0.0:
+            axes = axes[:3] + (_toe_down_slope(trajectory, t_s, move_end_s, touchdown_s,
+                                               (pose[4], velocity[4], acceleration[4]), goal[4]),)
     return replace(trajectory, apex_s=apex_s, touchdown_s=touchdown_s, apex_z_m=apex_z_m,
                    target=target, axes=axes, rise=rise, fall=fall, move_start_s=move_start_s,
                    move_end_s=move_end_s)
+
+
+def _toe_down_slope(trajectory: SwingTrajectory, t_s: float, move_end_s: float, touchdown_s: float,
+                    state: tuple[float, float, float], goal_rad: float) -> Quintic | Piecewise:
+    """The slope axis of a running swing from state at t_s: toe-down until TOE_DOWN_UNTIL of the
+    swing, at goal_rad from PITCH_SET_BY of it (or the end of the horizontal motion, if sooner)."""
+    span_s = touchdown_s - trajectory.liftoff_s
+    set_s = max(min(trajectory.liftoff_s + PITCH_SET_BY * span_s, move_end_s), t_s)
+    down_s = min(trajectory.liftoff_s + TOE_DOWN_UNTIL * span_s, set_s)
+    if t_s >= down_s:
+        return quintic(t_s, set_s, state, (goal_rad, 0.0, 0.0))
+    down_rad = min(trajectory.liftoff_slope_rad, goal_rad, 0.0) - trajectory.toe_down_rad
+    return Piecewise((quintic(t_s, down_s, state, (down_rad, 0.0, 0.0)),
+                      quintic(down_s, set_s, (down_rad, 0.0, 0.0), (goal_rad, 0.0, 0.0))))

@@ -11,7 +11,7 @@
 # robots/hrp4/robot.yaml), not to this file.
 #
 # In PyBullet (README, Physics), with --controllers inprocess, the file passes: the twenty running
-# steps and the stop without a fall, 6.76-6.78 m at frictions 0.97-1.03 (the heading correction
+# steps and the stop without a fall, 6.75-6.78 m at frictions 0.97-1.03 (the heading correction
 # anchors the IK's world at the measured stance sole, so the robot stays on the plan; the MPC's
 # vertical velocity pulled to the measured one on running stances, plant.running_stance_vz_gain
 # 0.6 by default, keeps 19 of the 20 flights airborne, 13 without it).

@@ -13,7 +13,7 @@
 # 0.13 m/s forward); the lateral kinematic box leaves +/-0.06 m of footstep adaptation.
 #
 # In PyBullet (README, Physics; --controllers inprocess) the file passes at frictions 0.98-1.02
-# (6.75-6.78 m); with --set mpc.footstep_adaptation=false those five runs pass too: the stiff
+# (6.74-6.77 m); with --set mpc.footstep_adaptation=false those five runs pass too: the stiff
 # stance leg absorbs the pushes and the MPC, open loop horizontally, does not see them. On the
 # model plant the file passes, and fails without adaptation.
 #

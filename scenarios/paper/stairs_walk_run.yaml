@@ -28,7 +28,7 @@
 # stance and rear ankles meet their -56.7 deg dorsiflexion limit.
 # In PyBullet (--controllers inprocess, friction 1) the robot walks up, over the top, down and
 # under the overhang to the switch at 16 s (no overhang contact) and runs to the end without a
-# fall: 19.64 m, every criterion met (README "Physics"); the heading correction
+# fall: 19.63 m, every criterion met (README "Physics"); the heading correction
 # (robots/hrp4/robot.yaml heading_time_constant_s) keeps it on its line and on its plan: without
 # it the robot turned by 12 deg, drifted 0.9 m sideways and ran at 0.93 m/s. At frictions 0.98,
 # 0.99, 1.01, 1.02 it passes, falls at 13.2 s (walking, leaving the crouch), passes and falls at
