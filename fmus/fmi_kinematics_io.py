@@ -9,7 +9,6 @@ joint of every robot.
 """
 from __future__ import annotations
 
-import math
 from typing import Any, Mapping
 
 import numpy as np
@@ -194,8 +193,8 @@ def support_feedback(values: Mapping[str, Any], delta_s: float) -> SupportFeedba
     return SupportFeedback(xy0("measured_com_"), xy0("measured_cop_"), xy0("zmp_"),
                            com_m - delta_s * com_mps,
                            (float(values["measured_left_sole_yaw_rad"]), float(values["measured_right_sole_yaw_rad"])),
-                           tuple((float(values[f"measured_{side}_sole_x_m"]), float(values[f"measured_{side}_sole_y_m"]),
-                                  math.nan) for side in ("left", "right")))
+                           tuple((float(values[f"measured_{side}_sole_x_m"]), float(values[f"measured_{side}_sole_y_m"]))
+                                 for side in ("left", "right")))
 
 
 def phase_info(values: Mapping[str, Any]) -> PhaseInfo:

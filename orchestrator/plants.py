@@ -65,6 +65,17 @@ class ModelPlant:
         pass
 
 
+def adapted_next_footstep(out: MpcOutput, plan) -> tuple[float, ...] | None:
+    """The MPC's adapted next footstep (x, y, z, yaw, and the plan's slope), for the kinematic
+    controller; None when the MPC's output does not hold it."""
+    rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
+    j = out.next_footstep_index
+    if j not in rows or j >= len(plan.footsteps):
+        return None
+    r = rows[j]
+    return (r[0], r[1], r[2], r[3], plan.footsteps[j].slope_rad)
+
+
 def initial_feet(plan, foot_distance_m: float) -> dict:
     """Sole poses of the robot standing on the plan's first footstep (a stance, side "both", at
     the feet midpoint); a plan starting with a single footstep puts the other foot beside it."""
@@ -122,19 +133,14 @@ class PybulletPhysicsPlant:
         self.sim.apply_push(np.asarray(force_N, float), duration_s)
 
     def step(self, out: MpcOutput, chain) -> None:
-        nxt = None
-        rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
-        if out.next_footstep_index in rows and out.next_footstep_index < len(chain.plan.footsteps):
-            r = rows[out.next_footstep_index]
-            slope = chain.plan.footsteps[out.next_footstep_index].slope_rad
-            nxt = (r[0], r[1], r[2], r[3], slope)
         t_next = round(out.t_s + self.cfg.mpc.delta_s, 9)
         if "kinematics" in getattr(chain, "fmus", {}):   # co-simulation: kinematics.fmu gives the targets
             self.kin_out = None
             self.joint_targets = chain.joint_targets(out.t_s, out, self._feedback(out))
         else:
             side = out.support_side if out.support_side in ("left", "right", "both") else "both"
-            self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan, nxt,
+            self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan,
+                                         adapted_next_footstep(out, chain.plan),
                                          PhaseInfo(out.phase, side, out.phase_time_left_s),
                                          self._feedback(out))
             self.joint_targets = self.kin_out.joint_positions_rad
@@ -149,7 +155,7 @@ class PybulletPhysicsPlant:
         return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
                                out.com_position_m - delta * out.com_velocity_mps,
                                (m.left_sole_yaw_rad, m.right_sole_yaw_rad),
-                               (m.left_sole_position_m, m.right_sole_position_m))
+                               (m.left_sole_position_m[:2], m.right_sole_position_m[:2]))
 
     def close(self) -> None:
         self.sim.close()

@@ -132,8 +132,8 @@ def _anchored_landing(step_index, offset_m):
         feedback = None
         if stance.start_s < t < stance.start_s + stance.single_support_s:
             foot = controller.state.feet[stance.side].pose
-            sole = (foot.x_m + offset_m[0], foot.y_m + offset_m[1], foot.z_m)
-            nowhere = (math.nan,) * 3
+            sole = (foot.x_m + offset_m[0], foot.y_m + offset_m[1])
+            nowhere = (math.nan,) * 2
             feedback = SupportFeedback(com, com.copy(), com.copy(), com,
                                        (foot.yaw_rad, math.nan) if stance.side == "left" else (math.nan, foot.yaw_rad),
                                        (sole, nowhere) if stance.side == "left" else (nowhere, sole))

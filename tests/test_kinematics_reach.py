@@ -11,7 +11,7 @@ from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
 from ismpc.fmus.mpc import ComState
 from ismpc.orchestrator.chain import InProcessChain
 from ismpc.orchestrator.config import resolve
-from ismpc.orchestrator.plants import initial_feet, make_plant
+from ismpc.orchestrator.plants import adapted_next_footstep, initial_feet, make_plant
 from ismpc.orchestrator.scenario import load_scenario
 
 RUN_RAMPS = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "run_ramps.yaml"
@@ -35,12 +35,8 @@ def _worst_sole_error_m(until_s: float) -> tuple[float, float]:
         out, _ = chain.tick(t, ComState(state.com_position_m, state.com_velocity_mps))
         plant.step(out, chain)
         side = out.support_side if out.support_side in ("left", "right", "both") else "both"
-        # the MPC's adapted next footstep, as the plant passes it
-        rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
-        j = int(out.next_footstep_index)
-        adapted = (*rows[j][:4], chain.plan.footsteps[j].slope_rad) if j in rows else None
         result = kin.step(round(t + cfg.mpc.delta_s, 9), out.com_position_m, out.com_velocity_mps, chain.plan,
-                          adapted, PhaseInfo(out.phase, side, out.phase_time_left_s))
+                          adapted_next_footstep(out, chain.plan), PhaseInfo(out.phase, side, out.phase_time_left_s))
         error = max(result.errors.left_sole_m, result.errors.right_sole_m)
         worst = max(worst, (error, t))
     return worst

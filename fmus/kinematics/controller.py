@@ -112,6 +112,11 @@ RUNNING_SWING_TOE_DOWN_RAD = math.radians(10.0)
 LEAN_RATE_RADPS = 0.5
 
 
+def runs_at(plan: Plan, index: int) -> bool:
+    """Whether the plan's footstep index is reached by running (a flight before it)."""
+    return index < len(plan.footsteps) and plan.footsteps[index].mode == "run"
+
+
 def swing_weight(t_s: float, swing: SwingTrajectory) -> float:
     """Scale of a swing foot's IK weight at t_s (1 on the ground)."""
     duration_s = swing.touchdown_s - swing.liftoff_s
@@ -350,14 +355,14 @@ class KinematicController:
         side = schedule.support
         if (schedule.phase == "single" and side in ("left", "right") and feedback is not None
                 and self.state.feet[side].on_ground):
-            measured = float(feedback.sole_yaw_rad[0 if side == "left" else 1])
+            i = 0 if side == "left" else 1
+            measured = float(feedback.sole_yaw_rad[i])
             if math.isfinite(measured):
                 foot = self.state.feet[side].pose
                 # a stance reached by a flight also anchors the IK's world at the measured sole
-                position = np.asarray(feedback.sole_position_m[0 if side == "left" else 1], dtype=float)[:2]
-                steps = plan.footsteps
-                stance_runs = schedule.step_index < len(steps) and steps[schedule.step_index].mode == "run"
-                anchor = position if stance_runs and np.all(np.isfinite(position)) else None
+                position = np.asarray(feedback.sole_position_m[i], dtype=float)
+                anchor = (position if runs_at(plan, schedule.step_index) and np.all(np.isfinite(position))
+                          else None)
                 self.state.heading = self.state.heading.toward(
                     measured - foot.yaw_rad, np.array([foot.x_m, foot.y_m]), max(t_s - self.state.t_s, 0.0),
                     self.heading_time_constant_s, anchor)
@@ -389,9 +394,7 @@ class KinematicController:
         running plans only: a walking plan leaves the arms to the IK."""
         if self.arm_swing is None:
             return None
-        steps = plan.footsteps
-        running = step_index < len(steps) and steps[step_index].mode == "run"
-        offsets = self.arm_swing.offsets_rad(left, right) if running else (0.0, 0.0)
+        offsets = self.arm_swing.offsets_rad(left, right) if runs_at(plan, step_index) else (0.0, 0.0)
         q, reference = self.state.q, self.ik.reference_posture_rad
         before = q[7 + np.array(self._arm_joints)]
         for joint, offset in zip(self._arm_joints, offsets):

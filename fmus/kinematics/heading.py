@@ -92,12 +92,12 @@ class HeadingCorrection:
         is also filtered toward being there."""
         if time_constant_s <= 0.0:
             raise ConfigError(f"heading correction time_constant_s = {time_constant_s} s: give a positive time")
+        share = min(1.0, dt_s / time_constant_s)
         error = math.remainder(measured_yaw_error_rad - self.yaw_rad, math.tau)
-        yaw = self.yaw_rad + error * min(1.0, dt_s / time_constant_s)
+        yaw = self.yaw_rad + error * share
         pivot_ik = np.asarray(stance_ik_m, dtype=float)[:2]
         pivot_plan = self.inverse_point(pivot_ik)
         if stance_measured_m is not None:
-            pivot_plan = pivot_plan + (np.asarray(stance_measured_m, dtype=float)[:2] - pivot_plan) * min(
-                1.0, dt_s / time_constant_s)
+            pivot_plan = pivot_plan + (np.asarray(stance_measured_m, dtype=float)[:2] - pivot_plan) * share
         return HeadingCorrection(yaw, (float(pivot_plan[0]), float(pivot_plan[1])),
                                  (float(pivot_ik[0]), float(pivot_ik[1])))

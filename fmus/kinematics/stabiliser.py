@@ -32,9 +32,8 @@ class SupportFeedback:
     com_ref_position_m: np.ndarray   # the MPC's CoM at the same instant
     # measured yaw of the (left, right) sole, NaN for a sole off the ground (heading correction)
     sole_yaw_rad: tuple[float, float] = (float("nan"), float("nan"))
-    # measured (left, right) sole position (x, y, z in m), NaN for a sole off the ground
-    sole_position_m: tuple[tuple[float, float, float], tuple[float, float, float]] = (
-        (float("nan"),) * 3, (float("nan"),) * 3)
+    # measured (left, right) sole centre (x, y in m), NaN for a sole off the ground (heading correction)
+    sole_position_m: tuple[tuple[float, float], tuple[float, float]] = ((float("nan"),) * 2, (float("nan"),) * 2)
 
 
 @dataclass(frozen=True)
