@@ -15,7 +15,9 @@
 # In PyBullet (README, Physics; --controllers inprocess) the file passes at frictions 0.98-1.02
 # (6.74-6.77 m); with --set mpc.footstep_adaptation=false those five runs pass too: the stiff
 # stance leg absorbs the pushes and the MPC, open loop horizontally, does not see them. On the
-# model plant the file passes, and fails without adaptation.
+# model plant the file passes, and fails without adaptation. Pulling the MPC's lateral velocity
+# toward the measured one (gains 0.1-0.5) gave no clean contrast either: at 0.5 the pinned runs
+# fall 1.2-1.6 s after the first push, but adapted runs and pinned run_flat fall too (README).
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: withstands both pushes to the end (on the model plant, without footstep adaptation it falls).
