@@ -24,6 +24,8 @@ class PlantConfig:
     com_filter_gain: float = 0.0   # MPC state = prediction + gain (measured - prediction), per tick
     flight_com_z_gain: float = 0.0  # in a flight no sole touches: the MPC's z, vz pulled to the measured by this gain
     running_stance_vz_gain: float = 0.6  # single support of a running step: the MPC's vz pulled to the measured
+    flight_com_vx_gain: float = 0.0  # in a flight no sole touches: the MPC's vx pulled to the measured by this gain
+    flight_com_vy_gain: float = 0.0  # the same for vy
 
 
 @dataclass(frozen=True)

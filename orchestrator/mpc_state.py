@@ -13,6 +13,13 @@ On the single support of a running step (a flight follows it) running_stance_vz_
 MPC's vertical velocity alone toward the measured one: the MPC then plans the rest of the
 stance and the take-off from the vertical velocity the robot really has. Positions are left
 to the MPC there (the joint servos sag under load, a constant offset the MPC would chase).
+
+flight_com_vx_gain and flight_com_vy_gain pull the MPC's horizontal velocity toward the measured
+one on the same clean flight ticks: no force but gravity acts on the robot then, so its horizontal velocity
+is constant and measured exactly, and an external push that changed it (one that comes in a
+flight, which no stance leg absorbs) reaches the MPC, which can then adapt the next footsteps.
+Horizontal positions stay the MPC's: the IK's world follows the stance feet (the heading
+correction), not the world frame.
 """
 from __future__ import annotations
 
@@ -31,7 +38,10 @@ def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: Pla
     p_meas, v_meas = np.asarray(measured.com_position_m, float), np.asarray(measured.com_velocity_mps, float)
     g = np.full(3, plant.com_filter_gain)
     gv = g.copy()
-    if in_flight and not measured.sole_contact and plant.flight_com_z_gain > 0.0:
+    clean_flight = in_flight and not measured.sole_contact
+    if clean_flight:
+        gv[:2] = np.maximum(gv[:2], (plant.flight_com_vx_gain, plant.flight_com_vy_gain))
+    if clean_flight and plant.flight_com_z_gain > 0.0:
         g[2] = gv[2] = max(g[2], plant.flight_com_z_gain)
     elif running_stance and plant.running_stance_vz_gain > 0.0:
         gv[2] = max(gv[2], plant.running_stance_vz_gain)

@@ -191,6 +191,11 @@ PLANT = Table((
     Key("running_stance_vz_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the "
         "MPC's vertical CoM velocity to the measured one on the single supports of running steps "
         "(a flight follows); 0: off", default="0.6"),
+    Key("flight_com_vx_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the "
+        "MPC's CoM velocity along the world x axis to the measured one on the ticks of a flight in "
+        "which no sole touched the ground (the velocity is then constant); 0: off", default="0"),
+    Key("flight_com_vy_gain", Number(minimum=0.0, maximum=1.0), "as flight_com_vx_gain, along "
+        "the world y axis", default="0"),
 ))
 
 # Descriptions and bounds of the MpcParams fields that may be overridden under `mpc`.

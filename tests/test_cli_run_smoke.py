@@ -74,7 +74,7 @@ def test_run_push_is_absorbed_only_with_footstep_adaptation(tmp_path, capsys):
                  "--set", "mpc.footstep_adaptation=false"]) == 1
     s = json.loads((tmp_path / "b" / "run_push" / "summary.json").read_text())
     assert s["status"] == "fell" and not s["criteria"]["no_fall"]["passed"]
-    assert 5.15 < s["metrics"]["fell_at_s"] < 12.0           # after the first push
+    assert 5.42 < s["metrics"]["fell_at_s"] < 12.0           # after the first push
     events = read_log(tmp_path / "b" / "run_push" / "log.mcap", topics=["/events"])["/events"]
     kinds = [e["kind"] for _, e in events]
     assert kinds.count("push") >= 1 and "fall" in kinds and kinds[-1] == "run_end"

@@ -35,8 +35,25 @@ def test_in_a_ballistic_flight_only_the_vertical_state_moves_toward_the_measurem
     np.testing.assert_allclose(s.velocity_mps, [0.9, 0.0, -0.3 + 0.3 * 0.2])
 
 
+def test_in_a_ballistic_flight_the_horizontal_velocity_moves_toward_the_measurement():
+    # the velocity a push in the flight gave the robot reaches the MPC; the positions stay its own
+    s = mpc_com_state(PRED, measured(), PlantConfig(flight_com_vx_gain=0.5, flight_com_vy_gain=0.5), in_flight=True)
+    np.testing.assert_array_equal(s.position_m, PRED[0])
+    np.testing.assert_allclose(s.velocity_mps, [0.9 - 0.5 * 0.2, 0.0 + 0.5 * 0.02, -0.3])
+    both = mpc_com_state(PRED, measured(), PlantConfig(flight_com_vx_gain=1.0, flight_com_vy_gain=1.0,
+                                                     flight_com_z_gain=1.0),
+                         in_flight=True)
+    np.testing.assert_allclose(both.velocity_mps, measured().com_velocity_mps)
+    np.testing.assert_allclose(both.position_m, [1.0, 0.1, 0.80])
+    # on a running stance it does nothing: the stance leg's forces change the velocity there
+    stance = mpc_com_state(PRED, measured(), PlantConfig(flight_com_vy_gain=1.0, running_stance_vz_gain=0.0),
+                           in_flight=False, running_stance=True)
+    np.testing.assert_array_equal(stance.velocity_mps, PRED[1])
+
+
 def test_a_support_or_a_sole_touching_in_the_flight_leaves_the_prediction():
-    plant = PlantConfig(flight_com_z_gain=1.0, running_stance_vz_gain=0.0)
+    plant = PlantConfig(flight_com_z_gain=1.0, running_stance_vz_gain=0.0, flight_com_vx_gain=1.0,
+                        flight_com_vy_gain=1.0)
     for state in (mpc_com_state(PRED, measured(), plant, in_flight=False),
                   mpc_com_state(PRED, measured(contact=True), plant, in_flight=True)):
         np.testing.assert_array_equal(state.position_m, PRED[0])

@@ -54,24 +54,41 @@ FRICTIONS = (0.98, 0.99, 1.0, 1.01, 1.02)
 
 
 def test_the_papers_running_pushes_at_five_frictions(tmp_path):
-    """Paper 7.2: (50, 75, 0) N at 5.15 s and (0, 75, 0) N at 8.3 s, 0.1 s each, while running.
-    The gait is chaotic (a friction changed by 1 % changes the outcome), so it runs at five ground
-    frictions: every run withstands both pushes and passes the file's criteria. The pushes are
-    real: the second one changes the measured CoM's lateral velocity by more than 0.1 m/s.
-    (With the footsteps pinned these runs pass too: the stiff stance leg absorbs the pushes and
-    the open-loop MPC does not see them; the advantage of adaptation is shown on the model plant,
-    tests/test_cli_run_smoke.py.)"""
+    """Paper 7.2: (50, 75, 0) N at 5.42 s and (0, 75, 0) N at 8.57 s, 0.1 s each, in running
+    flights. The gait is chaotic (a friction changed by 1 % changes the outcome), so it runs at
+    five ground frictions: every run withstands both pushes and passes the file's criteria. The
+    pushes are real: the second one changes the measured CoM's lateral velocity by more than
+    0.15 m/s (7.5 N s on 38 kg: 0.2 m/s)."""
     for mu in FRICTIONS:
         scenario = load_scenario(RUN_PUSH, [f"plant.friction={mu}"])
-        assert [p.t_s for p in scenario.pushes] == [5.15, 8.3]
+        assert [p.t_s for p in scenario.pushes] == [5.42, 8.57]
         result = run_scenario(scenario, runs_dir=tmp_path / str(mu), plant="pybullet", controllers="inprocess")
         assert result.passed, (mu, result.summary["criteria"])
         t, vy = (np.asarray(a) for a in series(read_log(result.run_dir / "log.mcap", topics=["/plant/state"]),
                                                     "/plant/state", "com_velocity_mps", 1))
-        # the lateral velocity against the same instant of the gait one stride (0.9 s) earlier:
-        # 0.13-0.16 m/s within 0.15 s of the push, 0.02 m/s in the unpushed stride before
-        i, j = int(np.searchsorted(t, 8.3 - 1e-6)), int(np.searchsorted(t, 8.3 - 0.9 - 1e-6))
-        assert np.max(vy[i:i + 15] - vy[j:j + 15]) > 0.1, mu
+        # the lateral velocity against the same instant of the gait one stride (0.9 s) earlier
+        i, j = int(np.searchsorted(t, 8.57 - 1e-6)), int(np.searchsorted(t, 8.57 - 0.9 - 1e-6))
+        assert np.max(vy[i:i + 12] - vy[j:j + 12]) > 0.15, mu
+
+
+def test_with_pinned_footsteps_the_same_pushes_fell_the_robot(tmp_path):
+    """Paper 7.2: "the same pushes would destabilize the robot if step adaptation was removed".
+    With mpc.footstep_adaptation=false every run of the five frictions falls after the first push
+    (QP-xy turns infeasible in the push's flight and falls back), while run_flat, the same plan and plant feedback
+    without the pushes, passes pinned at all five: the pushes make the difference."""
+    pinned = "mpc.footstep_adaptation=false"
+    gain = f"plant.flight_com_vy_gain={load_scenario(RUN_PUSH).plant['flight_com_vy_gain']}"
+    for mu in FRICTIONS:
+        pushed = run_scenario(load_scenario(RUN_PUSH, [f"plant.friction={mu}", pinned]),
+                              runs_dir=tmp_path / "pushed" / str(mu), plant="pybullet", controllers="inprocess")
+        assert pushed.summary["status"] == "fell", mu
+        assert 5.42 < pushed.summary["metrics"]["fell_at_s"] < 8.57, (mu, pushed.summary["metrics"])
+        events = read_log(pushed.run_dir / "log.mcap", topics=["/events"])["/events"]
+        fallbacks = [e["t_s"] for _, e in events if e["kind"] == "qp_fallback"]
+        assert any(5.42 < t_s < 5.55 for t_s in fallbacks), (mu, fallbacks[:3])   # in the push's flight
+        free = run_scenario(load_scenario(RUN_FLAT, [f"plant.friction={mu}", pinned, gain]),
+                            runs_dir=tmp_path / "free" / str(mu), plant="pybullet", controllers="inprocess")
+        assert free.passed, (mu, free.summary["criteria"])
 
 
 STAIRS_WALK_RUN = RUN_FLAT.with_name("stairs_walk_run.yaml")

@@ -170,12 +170,14 @@ def test_run_ramps_runs_over_both_ramps_between_the_speed_switches():
     assert run[2].x_m - run[1].x_m == pytest.approx(1.1 * 0.39)
 
 
-def test_run_push_pushes_come_inside_running_single_supports():
+def test_run_push_pushes_come_inside_running_flights():
+    # in a flight no stance leg absorbs a push (scenarios/paper/run_push.yaml)
     s, _, plan = planned("run_push")
     for push in s.pushes:
         (f,) = [f for f in plan.footsteps if f.start_s <= push.t_s < f.end_s]
         assert f.mode == "run" and plan.footsteps[plan.footsteps.index(f) - 1].mode == "run"
-        assert push.t_s + push.duration_s <= f.start_s + f.single_support_s + 1e-9
+        assert f.start_s + f.single_support_s - 1e-9 <= push.t_s
+        assert push.t_s + push.duration_s <= f.end_s + 1e-9
 
 
 def test_push_walk_pushes_in_a_walking_single_support_toward_the_swing_foot():

@@ -33,9 +33,21 @@ def test_footstep_adaptation_absorbs_the_pushes(stem):
     support = ~np.isnan(zmp[:, 0])
     assert np.max(np.linalg.norm(com[support, :2] - zmp[support, :2], axis=1)) < 0.2
     assert com[-1, 0] - com[0, 0] >= s.criteria.min_progress_m
-    # the push moved the gait: the lateral excursion exceeds the unpushed one
-    _, _, com_free, _, _ = _loop(stem, adaptation=True, with_pushes=False)
-    assert np.max(np.abs(com[:, 1])) > np.max(np.abs(com_free[:, 1])) + 0.02
+    # the pushes moved the footsteps: QP-xy placed some of them more than 2 cm sideways of where
+    # it puts them without the pushes (run_push: 5.6 cm, near the 6 cm of the kinematic box)
+    _, outs_free, _, _, _ = _loop(stem, adaptation=True, with_pushes=False)
+    assert _largest_lateral_shift_m(outs, outs_free) > 0.02
+
+
+def _largest_lateral_shift_m(outs, outs_free) -> float:
+    """Largest |y| difference of a footstep between two runs of the same plan, tick by tick."""
+    shift = 0.0
+    for o, o_free in zip(outs, outs_free):
+        free = dict(zip(o_free.footstep_indices, np.asarray(o_free.footsteps_m)[:, 1]))
+        for j, y in zip(o.footstep_indices, np.asarray(o.footsteps_m)[:, 1]):
+            if j in free:
+                shift = max(shift, abs(y - free[j]))
+    return shift
 
 
 @pytest.mark.parametrize("stem", ["run_push", "hrp4_push_walk"])

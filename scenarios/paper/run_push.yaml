@@ -7,17 +7,26 @@
 # The gait is run_flat.yaml's (keep the two footstep lists identical): one walking footstep,
 # then 0.3 m running steps of 0.3 s support and 0.15 s flight at h = 0.70 m, then three
 # walking footsteps to stop. Running lasts from t = 2.4 s to 11.4 s; the pushes come at
-# t = 5.15 s and t = 8.3 s, each inside a single support phase (5.10-5.40 s, 8.25-8.55 s),
-# 3 s apart so that the first one is absorbed before the second.
+# t = 5.42 s and t = 8.57 s, each inside a flight (5.40-5.55 s, 8.55-8.70 s), 3 s apart so
+# that the first one is absorbed before the second.
 # Each gives the 38 kg robot about 7.5 N s / 38 kg = 0.2 m/s sideways (and the first also
 # 0.13 m/s forward); the lateral kinematic box leaves +/-0.06 m of footstep adaptation.
 #
-# In PyBullet (README, Physics; --controllers inprocess) the file passes at frictions 0.98-1.02
-# (6.74-6.77 m); with --set mpc.footstep_adaptation=false those five runs pass too: the stiff
-# stance leg absorbs the pushes and the MPC, open loop horizontally, does not see them. On the
-# model plant the file passes, and fails without adaptation. Pulling the MPC's lateral velocity
-# toward the measured one (gains 0.1-0.5) gave no clean contrast either: at 0.5 the pinned runs
-# fall 1.2-1.6 s after the first push, but adapted runs and pinned run_flat fall too (README).
+# Why in a flight, and why plant.flight_com_vy_gain (measured in PyBullet, README "Physics"):
+# the MPC integrates its own model, so it reacts to a push only through a measurement. A push
+# in a single support (tried at 5.15 s and 8.3 s) is absorbed by the stiff stance leg within
+# that stance: at the next flight the measured lateral velocity is again within 0.03 m/s of
+# the MPC's, so the MPC never sees it and pinned footsteps pass as well (5 of 5 frictions). In
+# a flight no stance leg can take the push: the robot lands with the velocity it gave, and
+# flight_com_vy_gain 1 sets the MPC's lateral velocity to the measured one on each flight tick
+# (clean: no force but gravity acts then). With it, at frictions 0.98-1.02, all five runs pass,
+# with --set mpc.footstep_adaptation=false all five fall (6.8-7.4 s: QP-xy turns infeasible in
+# the first push's flight and falls back), and run_flat with the same gain and pinned footsteps
+# passes all five: the pushes make the difference, as in the paper. Along x the same gain is not
+# set: the measured forward velocity of each flight differs from the MPC's by about 0.07 m/s, a
+# steady offset that pinned footsteps cannot follow (run_push pinned then falls before the
+# first push at 2 of 5 frictions). On the model plant the file passes, and fails without
+# adaptation.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: withstands both pushes to the end (on the model plant, without footstep adaptation it falls).
@@ -59,14 +68,17 @@ footsteps:
   - {x_m: 6.65, y_m:  0.09, single_support_s: 0.5, transition_s: 0.2, mode: walk}
   - {x_m: 6.80, y_m: -0.09, single_support_s: 0.5, transition_s: 0.2, mode: walk}
 
-pushes:                        # on the base, world frame, while running
-  - {t_s: 5.15, duration_s: 0.1, force_N: [50.0, 75.0, 0.0]}
-  - {t_s: 8.3, duration_s: 0.1, force_N: [0.0, 75.0, 0.0]}
+pushes:                        # on the base, world frame, in running flights
+  - {t_s: 5.42, duration_s: 0.1, force_N: [50.0, 75.0, 0.0]}
+  - {t_s: 8.57, duration_s: 0.1, force_N: [0.0, 75.0, 0.0]}
 
 planner:
   foot_distance_m: 0.18        # standing feet at +/-0.09 m, like the footsteps
 mpc:
   lateral_displacement_m: 0.18 # l of eq. (15) = the planned lateral stride
+
+plant:
+  flight_com_vy_gain: 1.0      # the MPC sees the lateral velocity a push gives in a flight (above)
 
 criteria:
   no_fall: true
