@@ -16,7 +16,7 @@ SCENARIOS_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 FILES = sorted(SCENARIOS_DIR.rglob("*.yaml"))
 PAPER = {"walk_variable_height": "7.1", "run_flat": "7.2", "run_push": "7.2",
          "stairs_walk_run": "7.3", "op3_experiment": "8", "run_ramps": "9.1"}
-RUNNING = {"run_flat", "run_push", "stairs_walk_run", "run_ramps"}
+RUNNING = {"run_flat", "run_push", "stairs_walk_run", "run_ramps", "hrp4_run_ramps_4deg"}
 OTHERS = ("hrp4_walk_flat", "hrp4_stairs", "hrp4_overhang", "hrp4_push_walk", "hrp4_turn",
           "op3_walk")
 
@@ -180,9 +180,11 @@ def test_op3_experiment_is_section_8():
     assert len(s.terrain.overhangs) == 1
 
 
-def test_run_ramps_is_section_9_1():
-    s = scenario("run_ramps")
-    assert sorted(r.slope_deg for r in s.terrain.ramps) == [-8.0, 8.0]
+@pytest.mark.parametrize("stem, slope_deg", [("run_ramps", 8.0), ("hrp4_run_ramps_4deg", 4.0)])
+def test_run_ramps_is_section_9_1(stem, slope_deg):
+    # hrp4_run_ramps_4deg: the same plan and layout with the ramps at half the paper's slope
+    s = scenario(stem)
+    assert sorted(r.slope_deg for r in s.terrain.ramps) == [-slope_deg, slope_deg]
     assert [c.vx_mps for c in s.command] == [0.35, 1.1, 0.35]
     assert s.planner == {"alpha": 0.4, "T_bar_s": 0.7, "L_bar_m": 0.3, "L_max_m": 0.35}
     # the ramps join the patches around them without a step: ground continuous along x
@@ -193,7 +195,7 @@ def test_run_ramps_is_section_9_1():
         assert z_end == pytest.approx(z_start, abs=1e-5)
     up = next(r for r in s.terrain.ramps if r.slope_deg > 0)
     assert up.z_m == 0.0
-    rise_m = (up.x_m[1] - up.x_m[0]) * math.tan(math.radians(8.0))
+    rise_m = (up.x_m[1] - up.x_m[0]) * math.tan(math.radians(slope_deg))
     assert max(p.z_m for p in s.terrain.patches) == pytest.approx(rise_m, abs=1e-5)
 
 

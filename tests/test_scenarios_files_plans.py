@@ -155,12 +155,13 @@ def test_stairs_are_climbed_one_riser_per_swing_and_descended_while_walking(stem
     assert all(f.mode == "walk" for f in fs if f.z_m != 0.0 or fs.index(f) < top)
 
 
-def test_run_ramps_runs_over_both_ramps_between_the_speed_switches():
-    s, _, plan = planned("run_ramps")
+@pytest.mark.parametrize("stem, slope_deg", [("run_ramps", 8.0), ("hrp4_run_ramps_4deg", 4.0)])
+def test_run_ramps_runs_over_both_ramps_between_the_speed_switches(stem, slope_deg):
+    s, _, plan = planned(stem)
     t_fast_s, t_slow_s = s.command[1].t_s, s.command[2].t_s
     fs = [f for f in plan.footsteps if f.side != "both"]
     on_ramps = [f for f in fs if f.slope_rad != 0.0]
-    assert {round(math.degrees(f.slope_rad), 6) for f in on_ramps} == {8.0, -8.0}
+    assert {round(math.degrees(f.slope_rad), 6) for f in on_ramps} == {slope_deg, -slope_deg}
     assert all(t_fast_s <= f.start_s < t_slow_s for f in on_ramps)
     assert all(f.mode == "walk" for f in fs if f.start_s < t_fast_s)
     assert all(f.mode == "run" for f in fs if t_fast_s <= f.start_s < t_slow_s)
@@ -228,4 +229,4 @@ def test_only_the_running_files_plan_running_steps():
         s, _, plan = planned(stem)
         if any(f.mode == "run" for f in plan.footsteps if f.start_s <= s.duration_s):
             running.add(stem)
-    assert running == {"run_flat", "run_push", "stairs_walk_run", "run_ramps"}
+    assert running == {"run_flat", "run_push", "stairs_walk_run", "run_ramps", "hrp4_run_ramps_4deg"}
