@@ -85,7 +85,7 @@ MPC_OUTPUT = _object(
         "zmp_m": _vec(3, "ZMP x, y, z_z (m), eq. (3)"),
         "f_z_N": _num("vertical ground reaction force from QP-z (N)"),
         "lambda_1ps2": _num("lambda = f_z / (m (z_c - z_z)) (1/s^2), eq. (6)"),
-        "com_height_ref_m": _num("absolute CoM height reference z_z + h (m), eq. (11)"),
+        "com_height_ref_m": _num("CoM height reference (m): z_z + h, eq. (11); on a ramp h above it under the CoM"),
         "phase": _str("gait phase", ["single", "double", "flight"]),
         "support_side": {"type": ["string", "null"], "description": "support foot: left, right, both; null in flight"},
         "phase_time_left_s": _num("time left in the current phase (s)"),

@@ -70,13 +70,43 @@ def mp_slope(plan, t_s):
     return float(sample_plan(plan, t_s, PARAMS.delta_s, 0).slope_rad[0])
 
 
+def run_end_s(plan):
+    """Start of the first walking footstep after the plan's last running one (inf: none), where a
+    run's deceleration to a stop begins."""
+    modes = [f.mode for f in plan.footsteps]
+    last_run = max((i for i, m in enumerate(modes) if m == "run"), default=None)
+    if last_run is None or last_run + 1 >= len(modes):
+        return np.inf
+    return plan.footsteps[last_run + 1].start_s
+
+
 def test_com_bounded_with_respect_to_zmp(run):
-    _, _, outs, states, _ = run
+    _, plan, outs, states, _ = run
     support, _, com, zmp, _, _ = arrays(outs, states)
     dist = np.linalg.norm(com[support, :2] - zmp[support, :2], axis=1)
-    first, second = np.array_split(dist, 2)
     assert dist.max() < 0.25
-    assert second.max() <= 1.1 * first.max()                      # no growth over the run
+    # no growth over the gait (a run's stop, a deceleration, is left out)
+    t = np.array([o.t_s for o in outs])[support]
+    first, second = np.array_split(dist[t < run_end_s(plan)], 2)
+    assert second.max() <= 1.1 * first.max()
+
+
+def test_on_ramps_the_com_runs_over_the_zmp_as_on_level_ground():
+    """World coordinates (section 9): gravity is vertical and the ZMP lies on the patch, so a
+    stance on an 8 deg ramp keeps the CoM as far from the ZMP as a level one; the patch frame's
+    tangential gravity added to world coordinates would shift the ZMP by h sin(8 deg) = 9.7 cm."""
+    plan = mp.run_ramps()[0]
+    outs, states, mpc = mp.closed_loop(plan, PARAMS, 11.0)
+    assert len(outs) == 1100 and mpc.state.fallbacks == 0
+    support, _, com, zmp, _, _ = arrays(outs, states)
+    slope = np.array([mp_slope(plan, o.t_s) for o in outs])
+    running = np.array([o.t_s > 2.5 for o in outs]) & support
+    offset = com[:, 0] - zmp[:, 0]
+    level, up, down = (np.abs(offset[running & sel]) for sel in (slope == 0, slope > 0, slope < 0))
+    assert len(up) > 100 and len(down) > 100 and len(level) > 100
+    for tilted in (up, down):
+        assert tilted.max() == pytest.approx(level.max(), abs=0.01)
+    assert abs(np.mean(offset[running & (slope > 0)]) - np.mean(offset[running & (slope == 0)])) < 0.01
 
 
 def test_com_height_tracks_reference(run):

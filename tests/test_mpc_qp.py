@@ -8,7 +8,7 @@ from ismpc.fmus.mpc.horizontal import build_qp_xy
 from ismpc.fmus.mpc.params import HRP4_MPC
 from ismpc.fmus.mpc.qp import INF, ProxQpWorkspace, QpsolversBackend
 from ismpc.fmus.mpc.timeline import FLIGHT, sample_plan
-from ismpc.fmus.mpc.vertical import VerticalModel, build_qp_z, vertical_prediction
+from ismpc.fmus.mpc.vertical import VerticalModel, build_qp_z, ramp_rise_m, vertical_prediction
 
 P = HRP4_MPC.with_overrides({"lateral_displacement_m": 0.18})
 MG = P.mass_kg * P.gravity_mps2
@@ -29,6 +29,32 @@ def test_qp_z_bounds_follow_the_phases():
     np.testing.assert_allclose(qp.l[~flight], P.f_min_N / MG)  # f_z >= f_min, eq. (9)
     assert np.all(qp.u[~flight] >= INF)
     assert np.all(np.linalg.eigvalsh(qp.H) > 0)
+
+
+def test_on_a_ramp_the_height_reference_follows_the_ramp_under_the_com():
+    """Section 9 in world coordinates: h above the ramp under the CoM, not above the footstep."""
+    plan, _ = mp.run_ramps()
+    step = next(f for f in plan.footsteps if f.slope_rad > 0.0)
+    t_s = step.start_s + 0.05
+    tl = sample_plan(plan, t_s, P.delta_s, P.P)
+    x0_m, vx0_mps = step.x_m - 0.1, 1.0
+    rise = ramp_rise_m(tl, x0_m, vx0_mps)
+    single = (tl.step == tl.step[0]) & (tl.phase == tl.phase[0]) & (tl.slope_rad > 0.0)
+    assert single.sum() > 10 and np.any(tl.slope_rad == 0.0)
+    x_com = x0_m + vx0_mps * (tl.t_s - t_s)
+    np.testing.assert_allclose(rise[single], np.tan(step.slope_rad) * (x_com[single] - step.x_m), atol=1e-12)
+    assert rise[single][0] < 0.0 < rise[single][-1]          # below the footstep's height, then above
+    np.testing.assert_array_equal(rise[tl.slope_rad == 0.0], 0.0)   # flights and level supports
+    # QP-z then asks for a CoM that climbs with the ramp under it, stance after stance
+    model = VerticalModel(P)
+    z_m = {}
+    for name, r in (("level", None), ("ramp", rise)):
+        w, _ = solve_box_qp(build_qp_z(model, tl, step.z_m + 0.68, 0.0, MG, r))
+        z_m[name] = vertical_prediction(model, tl, step.z_m + 0.68, 0.0, w.x).z_m
+    higher = z_m["ramp"] - z_m["level"]
+    assert np.all(higher >= -1e-9)
+    last = int(np.flatnonzero(tl.slope_rad[:P.C + 1] > 0.0)[-1])   # the horizon's last tilted sample
+    assert higher[last] > 0.5 * rise[last] > 0.02
 
 
 def test_box_solver_matches_proxqp_and_daqp():

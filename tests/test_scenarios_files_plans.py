@@ -169,6 +169,10 @@ def test_run_ramps_runs_over_both_ramps_between_the_speed_switches(stem, slope_d
     run = [f for f in fs if f.mode == "run"]
     assert run[1].single_support_s + run[1].transition_s == pytest.approx(0.39)   # 0.387 s
     assert run[2].x_m - run[1].x_m == pytest.approx(1.1 * 0.39)
+    # the switch back to walking comes early in a running stance, not just before its take-off
+    # (then the next landing's footstep is already in the swing, with little left to adapt)
+    (stance,) = [f for f in run if f.start_s <= t_slow_s < f.start_s + f.single_support_s]
+    assert t_slow_s - stance.start_s < stance.single_support_s / 3
 
 
 def test_run_push_pushes_come_inside_running_flights():

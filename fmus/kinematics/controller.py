@@ -106,7 +106,7 @@ SWING_FIRM_FROM = 0.8
 SWING_LEVEL_M = 0.01
 # Toe-down pitch of a swing foot taking off into a flight, while it is behind the body (swing.py):
 # the ankle then stays within its dorsiflexion range (on run_ramps' plan, run on the MPC's own
-# model, the IK missed the rear foot by up to 4.4 cm without it, by 0.7 cm with it).
+# model, the IK missed the rear foot by up to 2.7 cm without it, by 1.0 cm with it).
 RUNNING_SWING_TOE_DOWN_RAD = math.radians(10.0)
 # Fastest change of the chest lean (rad/s): a crouch's lean, 25 deg, builds up over about a step.
 LEAN_RATE_RADPS = 0.5

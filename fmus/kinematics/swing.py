@@ -35,8 +35,8 @@ its slope goes from the lift-off slope to min(lift-off slope, target slope, 0) -
 TOE_DOWN_UNTIL of the swing, then to the target slope by PITCH_SET_BY of it (C2, at rest at both
 ends of each part). A rear foot held at the ramp's tilt, or flat, behind a body running at
 1.1 m/s needs more than HRP-4's 56.7 deg of ankle dorsiflexion (with the hip at its 24 deg of
-extension): on run_ramps' plan the IK then missed the swing foot by up to 4.4 cm and gave up
-3 cm of the CoM, on the MPC's own model already. A walking swing keeps one quintic.
+extension): on run_ramps' plan the IK then missed the swing foot by up to 2.7 cm (1.0 cm with
+the toe-down), on the MPC's own model already. A walking swing keeps one quintic.
 """
 from __future__ import annotations
 

@@ -1,7 +1,6 @@
 """IS-MPC tick: QP-z, then QP-xy with lambda from QP-z, then the first inputs (paper section 5)."""
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -14,7 +13,7 @@ from .horizontal import build_qp_xy, relax_stability
 from .params import MpcParams
 from .qp import make_backend
 from .timeline import FLIGHT, PHASE_NAMES, sample_plan
-from .vertical import VerticalModel, build_qp_z, vertical_prediction
+from .vertical import VerticalModel, build_qp_z, ramp_rise_m, vertical_prediction
 
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
@@ -97,7 +96,9 @@ class IsMpc:
 
         # stage 1: QP-z
         f_prev = st.f_prev_N if st.f_prev_N is not None else m * g
-        zp = build_qp_z(self.vmodel, tl, pos[2], vel[2], f_prev)
+        # on a tilted support the height reference is h above the ramp under the CoM
+        rise = ramp_rise_m(tl, float(pos[0]), float(vel[0])) if tl.tilted else None
+        zp = build_qp_z(self.vmodel, tl, pos[2], vel[2], f_prev, rise)
         zsol = None
         if p.solver == "proxqp":   # default path: the exact box solver, ProxQP if it does not converge
             # last tick's lower-active samples, one sample earlier
@@ -123,16 +124,12 @@ class IsMpc:
         lam0 = float(vpred.lambda_1ps2[0])
         (p00, p01), (p10, p11) = hp.first_interval[0].tolist()
         b0, b1 = hp.first_interval[1].tolist()
-        d0, d1 = hp.first_interval[2].tolist()
-        slope0 = float(tl.slope_rad[0])
-        g_tan_x = -g * math.sin(slope0)
         x, vx, y, vy = float(pos[0]), float(vel[0]), float(pos[1]), float(vel[1])
-        com_next = np.array([p00 * x + p01 * vx + b0 * zx + d0 * g_tan_x,
+        com_next = np.array([p00 * x + p01 * vx + b0 * zx,
                              p00 * y + p01 * vy + b0 * zy, vpred.z_m[1]])
-        vel_next = np.array([p10 * x + p11 * vx + b1 * zx + d1 * g_tan_x,
+        vel_next = np.array([p10 * x + p11 * vx + b1 * zx,
                              p10 * y + p11 * vy + b1 * zy, vpred.zdot_mps[1]])
-        a_z = g * float(w[0]) - g * math.cos(slope0)   # g'_z of eq. (25) at t_k
-        acc = np.array([lam0 * (x - zx) + g_tan_x, lam0 * (y - zy), a_z])
+        acc = np.array([lam0 * (x - zx), lam0 * (y - zy), g * float(w[0]) - g])
 
         fv = hp.fvars
         steps = tl.footsteps
@@ -168,7 +165,7 @@ class IsMpc:
             com_position_m=com_next, com_velocity_mps=vel_next, com_acceleration_mps2=acc,
             zmp_m=np.array([zx, zy, tl.z_mc_m[0]]) if support0 else np.full(3, np.nan),
             f_z_N=float(w[0] * m * g), lambda_1ps2=lam0,
-            com_height_ref_m=float(tl.z_mc_m[1] + tl.h_m[1]),
+            com_height_ref_m=float(tl.z_mc_m[1] + tl.h_m[1] + (0.0 if rise is None else rise[1])),
             footsteps_m=feet, footstep_indices=fv.indices + tl.first_index,
             next_footstep_index=fv.next_index + tl.first_index,
             phase=phase, support_side=side, phase_time_left_s=tl.time_left_s,

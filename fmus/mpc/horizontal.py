@@ -1,5 +1,13 @@
 """QP-xy: ZMP samples and footstep adaptation (paper section 5.3, turning and section 9).
 
+On tilted patches (section 9) the paper writes the VH-IP in the patch frame, where gravity has a
+tangential part, a known disturbance in (29)-(30). In the world coordinates used here the same
+point mass obeys x'' = lambda (x - x_z) with vertical gravity and no disturbance (the line of
+force runs from the ZMP on the patch to the CoM in either frame): the patch enters through the
+ZMP's height (the footstep's, z_z in lambda) and the CoM height reference (vertical.py).
+Adding the patch frame's disturbance to world coordinates would put the ZMP h sin(slope)
+behind where the physics puts the centre of pressure (9.7 cm at 8 deg, h = 0.7 m).
+
 Decision vector (one QP): [x_z (C), x_f (F), y_z (C), y_f (F)], the ZMP over
 the control horizon and the next F footsteps that have not touched the ground.
 Flight samples and unused footstep slots are pinned by a unit cost and carry
@@ -28,7 +36,7 @@ class HorizontalProblem:
     fvars: FootstepVars
     coupled: bool             # False: x and y share no row (yaw zero everywhere)
     omega_lip: float
-    first_interval: tuple     # (Phi, B, D) of the interval [t_k, t_k + delta], for the prediction
+    first_interval: tuple     # (Phi, B) of the interval [t_k, t_k + delta], for the prediction
 
 
 def _rotated(tl: Timeline, C: int, footstep_indices: np.ndarray) -> bool:
@@ -153,27 +161,20 @@ def _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, 
 
 @kernel
 def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot, xy, flight,
-           have_prev, prev_x, prev_y, alpha, beta, x0, vx0, y0, vy0, tilted, slope_rad, g, half_x,
+           have_prev, prev_x, prev_y, alpha, beta, x0, vx0, y0, vy0, half_x,
            half_y, lb, ub, kr, kc, kv, lk, uk, with_axis_rows):
     """Every array of QP-xy that does not depend on the orientations (see _cost_and_stability
-    and _axis_rows), the stability row with the gravity disturbance of (29)-(30) (the
-    tangential gravity -g sin(slope) along +x), and the first interval's (Phi, B, D)."""
+    and _axis_rows), the stability row, and the first interval's (Phi, B)."""
     support = ~flight[:C]
     first_kept = have_prev and support[0]
     prev_zmp = np.array([prev_x, prev_y])
     col = step - first_step
     phi, B, D = interval_matrices(lambda_1ps2[:C], delta_s)
-    c_zmp, c_state, c_dist = stability_row(phi, B, D, omega)
+    c_zmp, c_state, _ = stability_row(phi, B, D, omega)
     tw = tail_weights(omega, delta_s, col.shape[0] - 1 - C)
     Wv, c_xy, H1, q, a, b = _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept,
                                                 prev_zmp, alpha, beta, c_zmp, tw, c_state,
                                                 np.array([x0, vx0]), np.array([y0, vy0]))
-    if tilted:
-        g_tan_x = -g * np.sin(slope_rad)
-        dist = 0.0
-        for i in range(tw.shape[0]):
-            dist += tw[i] * g_tan_x[C + i]
-        b[0] -= dist / omega**2 + c_dist @ g_tan_x[:C]
     bounds = np.empty((2, 2, C + 2 * F))      # [lo, hi] of each axis
     if with_axis_rows:
         rows, bounds[0], bounds[1] = _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub,
@@ -181,9 +182,9 @@ def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot,
     else:
         rows = np.zeros((2, 0, C + F))
     # packed outputs (each array returned costs about a microsecond): [a, b], the first
-    # interval's (Phi, B, D) flat, the moving constraint [Wv, c_xy]
+    # interval's (Phi, B) flat, the moving constraint [Wv, c_xy]
     ab = np.concatenate((a, b))
-    first = np.concatenate((phi[0].ravel(), B[0], D[0]))
+    first = np.concatenate((phi[0].ravel(), B[0]))
     centre = np.concatenate((Wv, c_xy), axis=1)
     return H1, q, ab, rows, bounds, first, centre
 
@@ -212,10 +213,10 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     H1, q, ab, rows, (lo, hi), first, centre = _qp_xy(
         C, F, d, np.ascontiguousarray(lambda_1ps2, dtype=float), omega, tl.step, int(fv.indices[0]),
         tl.slide, fv.var_slot, fv.xy_m, tl.flight, have_prev, prev_x, prev_y, params.alpha_xy,
-        params.beta_xy, float(x0[0]), float(x0[1]), float(y0[0]), float(y0[1]), tl.tilted,
-        tl.slope_rad, g, half[0], half[1], lb, ub, kr, kc, kv, lk, uk, not coupled)
+        params.beta_xy, float(x0[0]), float(x0[1]), float(y0[0]), float(y0[1]),
+        half[0], half[1], lb, ub, kr, kc, kv, lk, uk, not coupled)
     a, b = ab[:n1], ab[n1:]
-    first = (first[:4].reshape(2, 2), first[4:6], first[6:])
+    first = (first[:4].reshape(2, 2), first[4:6])
     if not coupled:   # the paper's QP-x and QP-y
         A = a.reshape(1, n1)
         axes = tuple(Problem(H=H1, g=q[k], A=A, b=b[k:k + 1], C=rows[k], l=lo[k], u=hi[k])

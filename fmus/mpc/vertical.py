@@ -7,6 +7,15 @@ paper's, with f_z in newtons:
     ||Z_c - Z_c*||^2 + alpha_z ||Zdot_c||^2 + beta_z ||Delta F_z||^2
 over the predicted states z^{k+1} ... z^{k+C}. Constraints: f_z >= f_min in
 support (9), raised on tilted patches (section 9), f_z = 0 in flight (10).
+
+Tilted patches (section 9) in world coordinates: f_z is the vertical component of the ground
+reaction force and gravity stays vertical, z'' = f_z / m - g. The paper measures the CoM height
+along the patch normal, h above the patch plane; in world coordinates that is h above the ramp
+under the CoM: on a tilted single support the reference of eq. (11) is raised by
+tan(slope) (x_c - x_f), the ramp's rise from the footstep x_f to the CoM's x_c, predicted at
+the current horizontal velocity (QP-z is solved before the horizontal QP). A stance on a ramp
+rising by 8 deg then starts 2 cm lower and ends 2 cm higher than one on its footstep's height:
+the legs stay as bent as on level ground instead of bending deeper as the ground rises.
 """
 from __future__ import annotations
 
@@ -50,33 +59,31 @@ class VerticalModel:
         AzT, AvT = Az.T.copy(), Av.T.copy()
         self.eye = np.eye(C)
         self.no_rows, self.no_rhs = np.zeros((0, C)), np.zeros(0)
-        # on level ground (no tilted support in the horizon) g'_z = g throughout
-        self.g_level = np.full(C, g)
-        self.g_level.setflags(write=False)
-        # the QP-z gradient is linear in (z^k, zdot^k, Z_c*, g'_z):
-        # grad = z^k grad_z0 + zdot^k grad_zdot0 - grad_ref Z_c* - grad_gravity g'_z
+        self.no_rise = np.zeros(C + 1)     # no ramp rise on level ground
+        self.no_rise.setflags(write=False)
+        # the QP-z gradient is linear in (z^k, zdot^k, Z_c*) and gravity:
+        # grad = z^k grad_z0 + zdot^k grad_zdot0 - grad_ref Z_c* - grad_gravity
         self.grad_ref = 2.0 * AzT
-        self.grad_gravity = 2.0 * (AzT @ Sz + params.alpha_z * AvT @ Sv)
+        self.grad_gravity = 2.0 * (AzT @ Sz + params.alpha_z * AvT @ Sv) @ np.full(C, g)
         self.grad_z0 = 2.0 * AzT @ np.ones(C)
         self.grad_zdot0 = 2.0 * (AzT @ n_delta + params.alpha_z * AvT @ np.ones(C))
-        self.grad_level = self.grad_gravity @ self.g_level
 
-    def gravity_normal(self, tl: Timeline) -> np.ndarray:
-        """g'_z per interval: the gravity component normal to the support patch (eq. (25))."""
-        if not tl.tilted:
-            return self.g_level
-        return self.params.gravity_mps2 * np.cos(tl.slope_rad[:self.params.C])
+
+def ramp_rise_m(tl: Timeline, x0_m: float, vx0_mps: float) -> np.ndarray:
+    """Per sample, the rise of the supporting ramp from the footstep to the CoM (m): tan(slope)
+    (x_c - x_f) with x_c = x0 + vx0 (t - t_k); 0 off tilted single supports."""
+    x_com_m = x0_m + vx0_mps * (tl.t_s - tl.t_s[0])
+    return np.tan(tl.slope_rad) * (x_com_m - tl.window.x[tl.step])
 
 
 @kernel
-def _qp_z_terms(grad_ref, grad_gravity, grad_z0, grad_zdot0, grad_level, level, gz, z_mc, h, z0_m,
+def _qp_z_terms(grad_ref, grad_gravity, grad_z0, grad_zdot0, z_mc, h, rise, z0_m,
                 zdot0_mps, beta_w, w_prev, flight, slope_rad, w_min_level, w_per_sin):
-    """Gradient and bounds of QP-z in w = f_z / (m g); z_mc, h, flight, slope_rad: the samples
-    of the timeline (the first C + 1 are used)."""
+    """Gradient and bounds of QP-z in w = f_z / (m g); z_mc, h, rise (ramp_rise_m), flight,
+    slope_rad: the samples of the timeline (the first C + 1 are used)."""
     C = grad_z0.shape[0]
-    z_ref = z_mc[1:C + 1] + h[1:C + 1]                 # eq. (11)
-    grad = z0_m * grad_z0 + zdot0_mps * grad_zdot0 - grad_ref @ z_ref
-    grad -= grad_level if level else grad_gravity @ gz
+    z_ref = z_mc[1:C + 1] + h[1:C + 1] + rise[1:C + 1]   # eq. (11), on a ramp h above it
+    grad = z0_m * grad_z0 + zdot0_mps * grad_zdot0 - grad_ref @ z_ref - grad_gravity
     grad[0] -= 2.0 * beta_w * w_prev
     lo = np.empty(C)
     hi = np.empty(C)
@@ -90,12 +97,13 @@ def _qp_z_terms(grad_ref, grad_gravity, grad_z0, grad_zdot0, grad_level, level, 
 
 
 def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float,
-               f_prev_N: float) -> Problem:
+               f_prev_N: float, rise_m: np.ndarray | None = None) -> Problem:
+    """QP-z at the CoM state (z0, zdot0); rise_m: ramp_rise_m of the timeline (None: level)."""
     p = model.params
     g, mg = p.gravity_mps2, p.mass_kg * p.gravity_mps2
-    gz = model.gravity_normal(tl)
+    rise = model.no_rise if rise_m is None else rise_m
     grad, lo, hi = _qp_z_terms(model.grad_ref, model.grad_gravity, model.grad_z0, model.grad_zdot0,
-                               model.grad_level, gz is model.g_level, gz, tl.z_mc_m, tl.h_m,
+                               tl.z_mc_m, tl.h_m, rise,
                                float(z0_m), float(zdot0_mps), model.beta_w, f_prev_N / mg,
                                tl.flight, tl.slope_rad, p.f_min_N / mg,
                                p.mass_kg * g / p.friction_coefficient / mg)
@@ -103,16 +111,16 @@ def build_qp_z(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_mps: float
 
 
 @kernel
-def _prediction(delta_s, gz, z_mc, flight, z0_m, zdot0_mps, w, g):
+def _prediction(delta_s, z_mc, flight, z0_m, zdot0_mps, w, g):
     """Heights and velocities z^k .. z^{k+C} under the inputs w (constant accelerations
-    g w - g'_z over each interval), and lambda of (6), (12)."""
+    g w - g over each interval), and lambda of (6), (12)."""
     C = w.shape[0]
     z = np.empty(C + 1)
     v = np.empty(C + 1)
     lam = np.zeros(C)
     z[0], v[0] = z0_m, zdot0_mps
     for i in range(C):
-        a = g * w[i] - gz[i]
+        a = g * w[i] - g
         z[i + 1] = z[i] + delta_s * v[i] + 0.5 * delta_s * delta_s * a
         v[i + 1] = v[i] + delta_s * a
         if not flight[i]:
@@ -125,7 +133,7 @@ def vertical_prediction(model: VerticalModel, tl: Timeline, z0_m: float, zdot0_m
     """Predicted heights, velocities and lambda from the QP-z solution w."""
     p = model.params
     g = p.gravity_mps2
-    z, v, lam = _prediction(p.delta_s, model.gravity_normal(tl), tl.z_mc_m, tl.flight,
+    z, v, lam = _prediction(p.delta_s, tl.z_mc_m, tl.flight,
                             float(z0_m), float(zdot0_mps),
                             np.ascontiguousarray(w, dtype=float), g)
     return VerticalPrediction(f_z_N=w * p.mass_kg * g, z_m=z, zdot_mps=v, lambda_1ps2=lam)

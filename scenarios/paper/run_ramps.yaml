@@ -8,7 +8,12 @@
 # Section 9 covers running only (no double support on a tilted patch), so every footstep on
 # a ramp is reached by a flight and left by a flight: the first running step starts at
 # t = 4.08 s (x = 1.08 m), five running footsteps on the flat come before the first ramp, the
-# last running step starts at t = 8.76 s, on the flat after the second ramp.
+# last running step starts at t = 9.14 s, on the flat after the second ramp.
+#
+# The switch back comes at 9.2 s, early in the stance that starts at 9.14 s: the MPC then has
+# that stance and the adaptation of the next landing to brake from 1.1 m/s to walking. At 9.0 s
+# it came 0.04 s before a take-off, with the walking landing's footstep already in the swing:
+# in PyBullet, after a high take-off QP-x turned infeasible there at 3 frictions of 5.
 #
 # Terrain: the ramps and the flat top between them are 0.858 m = 2 L long, with their edges
 # half-way between the planned running footsteps, so each holds two footsteps with 0.10 m
@@ -26,7 +31,8 @@
 # - max_speed_error_mps 0.2: over 8-16 s: the last running steps, the 1.1 -> 0.35 m/s
 #   deceleration and walking; allows for the speed swing within each step (0.091 m/s on
 #   the VH-IP model).
-# - max_com_height_error_m 0.14: max |CoM z - (z_z + h)|, the reference of eq. (11): the
+# - max_com_height_error_m 0.14: max |CoM z - (z_z + h)|, the reference of eq. (11) (on a ramp
+#   h above the ramp under the CoM, README "MPC"): the
 #   running bounce around it reaches 0.089 m on the VH-IP model itself; 5 cm more for the
 #   physics. A collapsing or stumbling robot exceeds it.
 name: run_ramps
@@ -46,7 +52,7 @@ terrain:
 command:
   - {t_s: 0.0, vx_mps: 0.35}
   - {t_s: 4.0, vx_mps: 1.1}
-  - {t_s: 9.0, vx_mps: 0.35}
+  - {t_s: 9.2, vx_mps: 0.35}
 planner:
   alpha: 0.4
   T_bar_s: 0.7

@@ -1,0 +1,46 @@
+"""Running over ramps in PyBullet: HRP-4 on paper 9.1's plan over +/-4 deg ramps
+(scenarios/hrp4_run_ramps_4deg.yaml), through run_scenario(..., plant="pybullet",
+controllers="inprocess").
+
+Section 9 in world coordinates (fmus/mpc/horizontal.py): gravity is vertical and the ZMP lies on
+the patch, so the MPC's ZMP on a ramp is where the physics puts the centre of pressure, as on
+level ground. The patch frame's tangential gravity added to world coordinates displaced it by
+h sin(slope) (4.9 cm at 4 deg): the stance CoP then ran ahead of the MPC's ZMP going up and
+behind it going down, 7.2 cm apart on this file at friction 1 (5.0-7.2 cm over 0.98-1.02).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ismpc.orchestrator.log import read_log, series
+from ismpc.orchestrator.runner import run_scenario
+from ismpc.orchestrator.scenario import load_scenario
+
+RAMPS_4DEG = Path(__file__).resolve().parent.parent / "scenarios" / "hrp4_run_ramps_4deg.yaml"
+
+
+def test_over_ramps_the_measured_cop_follows_the_mpcs_zmp_as_on_level_ground(tmp_path):
+    scenario = load_scenario(RAMPS_4DEG)
+    result = run_scenario(scenario, runs_dir=tmp_path, plant="pybullet", controllers="inprocess")
+    assert result.passed, result.summary["criteria"]
+    data = read_log(result.run_dir / "log.mcap", topics=["/plant/state", "/mpc/output"])
+    _, phase = series(data, "/mpc/output", "phase")
+    _, zmp_x = series(data, "/mpc/output", "zmp_m", 0)
+    _, cop_x = series(data, "/plant/state", "zmp_measured_m", 0)
+    # the plant's state at tick k comes with the MPC's output of tick k (the same period)
+    n = min(len(phase), len(cop_x))
+    single = np.array([p == "single" for p in phase[:n]])
+    zmp_x, cop_x = np.asarray(zmp_x[:n], dtype=float), np.asarray(cop_x[:n], dtype=float)
+    measured = single & np.isfinite(zmp_x) & np.isfinite(cop_x)
+
+    def on(slope_sign: float) -> np.ndarray:
+        ramp = next(r for r in scenario.terrain.ramps if np.sign(r.slope_deg) == slope_sign)
+        return measured & (zmp_x > ramp.x_m[0]) & (zmp_x < ramp.x_m[1])
+
+    error_m = cop_x - zmp_x
+    up, down = on(1.0), on(-1.0)
+    assert up.sum() > 30 and down.sum() > 30
+    # the CoP swings heel to toe within a running stance (std about 0.1 m per tick): compare means
+    assert abs(error_m[up].mean() - error_m[down].mean()) < 0.025, (error_m[up].mean(), error_m[down].mean())
