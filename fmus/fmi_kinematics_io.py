@@ -45,6 +45,9 @@ PARAMETERS = (
            unit="m", start=0.08),
     FmiVar("iterations_per_tick", "Integer", "parameter", "at most this many IK iterations per step",
            start=4),
+    FmiVar("flight_attitude_gain", "Real", "parameter", "in a flight, the sole targets turn about the "
+           "CoM against the measured base pitch error (measured_base_pitch_rad less the IK's) times "
+           "this gain in [0, 1]; 0: off", unit="1", start=0.0),
     FmiVar("terrain", "String", "parameter", "terrain as YAML or JSON (the planner's terrain "
            "parameter): swing feet pass its risers above the higher tread; empty: no clearance "
            "from the terrain", start=""),
@@ -102,6 +105,9 @@ INPUTS = (
              f"centre at t, {a} (NaN: no contact), given with use_support_feedback: the heading "
              f"correction's anchor", unit="m", start=0.0)
       for side in ("left", "right") for a in "xy"),
+    FmiVar("measured_base_pitch_rad", "Real", "input", "measured base pitch at t about the world y "
+           "axis, nose-down positive, given with use_support_feedback: the flight attitude feedback",
+           unit="rad", start=0.0),
     *plan_variables("input"),
 )
 
@@ -133,7 +139,8 @@ def make_controller(values: Mapping[str, Any]) -> KinematicController:
     text = str(values["terrain"])
     terrain = terrain_from_text(text) if text.strip() else None
     return KinematicController.from_robot(spec, float(values["swing_height_m"]), delta, terrain=terrain,
-                                          iterations_per_tick=int(values["iterations_per_tick"]))
+                                          iterations_per_tick=int(values["iterations_per_tick"]),
+                                          flight_attitude_gain=float(values["flight_attitude_gain"]))
 
 
 def start_soles(ctrl: KinematicController, values: Mapping[str, Any]) -> tuple[FootPose, FootPose]:
@@ -194,7 +201,8 @@ def support_feedback(values: Mapping[str, Any], delta_s: float) -> SupportFeedba
                            com_m - delta_s * com_mps,
                            (float(values["measured_left_sole_yaw_rad"]), float(values["measured_right_sole_yaw_rad"])),
                            tuple((float(values[f"measured_{side}_sole_x_m"]), float(values[f"measured_{side}_sole_y_m"]))
-                                 for side in ("left", "right")))
+                                 for side in ("left", "right")),
+                           float(values["measured_base_pitch_rad"]))
 
 
 def phase_info(values: Mapping[str, Any]) -> PhaseInfo:

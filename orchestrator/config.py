@@ -26,6 +26,7 @@ class PlantConfig:
     running_stance_vz_gain: float = 0.6  # single support of a running step: the MPC's vz pulled to the measured
     flight_com_vx_gain: float = 0.0  # in a flight no sole touches: the MPC's vx pulled to the measured by this gain
     flight_com_vy_gain: float = 0.0  # the same for vy
+    flight_attitude_gain: float = 0.0  # in a flight: the kinematics' sole targets turned against the measured base pitch
 
 
 @dataclass(frozen=True)

@@ -243,7 +243,8 @@ class FmuChain:
                                   for side, yaw in zip(("left", "right"), feedback.sole_yaw_rad)},
                                **{f"measured_{side}_sole_{a}_m": float(position[i])
                                   for side, position in zip(("left", "right"), feedback.sole_position_m)
-                                  for i, a in enumerate("xy")}})
+                                  for i, a in enumerate("xy")},
+                               "measured_base_pitch_rad": float(feedback.base_pitch_rad)})
         self._step("kinematics", t_s)
         return self._joints()
 

@@ -74,7 +74,8 @@ def kinematics_parameters(cfg: RunConfig, plan: Plan) -> dict[str, Any]:
     values: dict[str, Any] = {"robot": cfg.scenario.robot, "delta_s": float(cfg.mpc.delta_s),
                               "swing_height_m": float(cfg.swing_height_m),
                               "iterations_per_tick": KINEMATICS_ITERATIONS,
-                              "terrain": terrain_to_text(cfg.scenario.terrain)}
+                              "terrain": terrain_to_text(cfg.scenario.terrain),
+                              "flight_attitude_gain": float(cfg.plant.flight_attitude_gain)}
     values.update(start_pose_values(feet["left"], feet["right"], (f0.x_m, f0.y_m, f0.z_m + f0.com_height_m)))
     return values
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..fmus.kinematics.attitude import base_pitch_rad
 from ..fmus.kinematics.controller import KinematicController, PhaseInfo
 from ..fmus.kinematics.stabiliser import SupportFeedback
 from ..fmus.mpc import MpcOutput, VhipPlant
@@ -104,7 +105,8 @@ class PybulletPhysicsPlant:
         self.cfg = cfg
         robot = cfg.robot
         self.kin = KinematicController.from_robot(robot, cfg.swing_height_m, cfg.mpc.delta_s,
-                                                  terrain=cfg.scenario.terrain)
+                                                  terrain=cfg.scenario.terrain,
+                                                  flight_attitude_gain=cfg.plant.flight_attitude_gain)
         f0 = plan.footsteps[0]
         poses = initial_feet(plan, cfg.planner.foot_distance_m)
         start = self.kin.reset(left_sole=poses["left"], right_sole=poses["right"],
@@ -155,7 +157,8 @@ class PybulletPhysicsPlant:
         return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
                                out.com_position_m - delta * out.com_velocity_mps,
                                (m.left_sole_yaw_rad, m.right_sole_yaw_rad),
-                               (m.left_sole_position_m[:2], m.right_sole_position_m[:2]))
+                               (m.left_sole_position_m[:2], m.right_sole_position_m[:2]),
+                               base_pitch_rad(m.base_orientation_quat_xyzw))
 
     def close(self) -> None:
         self.sim.close()

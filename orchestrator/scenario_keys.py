@@ -196,6 +196,10 @@ PLANT = Table((
         "which no sole touched the ground (the velocity is then constant); 0: off", default="0"),
     Key("flight_com_vy_gain", Number(minimum=0.0, maximum=1.0), "as flight_com_vx_gain, along "
         "the world y axis", default="0"),
+    Key("flight_attitude_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] of the measured "
+        "base pitch fed to the kinematic controller in flights: the sole targets turn about the CoM "
+        "against the base's pitch error, so that the soles land as planned in the world; 0: off",
+        default="0"),
 ))
 
 # Descriptions and bounds of the MpcParams fields that may be overridden under `mpc`.

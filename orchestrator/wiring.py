@@ -258,7 +258,9 @@ FEEDBACK_PORTS = (Port("use_support_feedback", "Boolean", "output",
                   *(_real(f"measured_{side}_sole_yaw_rad", f"plant {side} sole heading at t, rad (NaN: no "
                           f"contact)") for side in ("left", "right")),
                   *(_real(f"measured_{side}_sole_{a}_m", f"plant {side} sole centre at t, {a}, m (NaN: no "
-                          f"contact)") for side in ("left", "right") for a in "xy"))
+                          f"contact)") for side in ("left", "right") for a in "xy"),
+                  _real("measured_base_pitch_rad", "plant base pitch at t about the world y axis, "
+                        "nose-down positive, rad"))
 
 
 def _plan_connections(target: str) -> list[Connection]:

@@ -14,7 +14,7 @@
 # tilted-surface model of section 9 in world coordinates (fmus/mpc/horizontal.py); the stance
 # ankle still meets its -56.7 deg dorsiflexion limit late in the up-ramp stances. The same plan
 # with +/-5 deg ramps passes at five frictions of five, with +/-6 deg at three, and with the
-# paper's +/-8 deg (run_ramps.yaml) at one.
+# paper's +/-8 deg at one (run_ramps.yaml, with its plant feedback settings, at four).
 #
 # Criteria: as run_ramps.yaml (no_fall, min_progress_m 8.0, max_speed_error_mps 0.2 over
 # 8-16 s, max_com_height_error_m 0.14 about z_z + h).

@@ -1,6 +1,6 @@
 """Running over ramps in PyBullet: HRP-4 on paper 9.1's plan over +/-4 deg ramps
-(scenarios/hrp4_run_ramps_4deg.yaml), through run_scenario(..., plant="pybullet",
-controllers="inprocess").
+(scenarios/hrp4_run_ramps_4deg.yaml) and over the paper's +/-8 deg (scenarios/paper/run_ramps.yaml),
+through run_scenario(..., plant="pybullet", controllers="inprocess").
 
 Section 9 in world coordinates (fmus/mpc/horizontal.py): gravity is vertical and the ZMP lies on
 the patch, so the MPC's ZMP on a ramp is where the physics puts the centre of pressure, as on
@@ -44,3 +44,20 @@ def test_over_ramps_the_measured_cop_follows_the_mpcs_zmp_as_on_level_ground(tmp
     assert up.sum() > 30 and down.sum() > 30
     # the CoP swings heel to toe within a running stance (std about 0.1 m per tick): compare means
     assert abs(error_m[up].mean() - error_m[down].mean()) < 0.025, (error_m[up].mean(), error_m[down].mean())
+
+
+RUN_RAMPS = RAMPS_4DEG.parent / "paper" / "run_ramps.yaml"
+
+
+def test_the_papers_8_deg_ramps_need_the_flight_attitude_feedback(tmp_path):
+    # run_ramps.yaml: no running stance vertical velocity feedback, the flight attitude feedback
+    # on. Without the latter the body pitches nose-up in the flight after the first up-ramp stance
+    # and the next sole lands on the ramp toe-up, heel first and early: the robot falls.
+    passed = run_scenario(load_scenario(RUN_RAMPS), runs_dir=tmp_path / "on", plant="pybullet",
+                          controllers="inprocess")
+    assert passed.passed, passed.summary["criteria"]
+    assert passed.summary["metrics"]["progress_m"] > 8.5
+    off = run_scenario(load_scenario(RUN_RAMPS, ["plant.flight_attitude_gain=0"]), runs_dir=tmp_path / "off",
+                       plant="pybullet", controllers="inprocess")
+    assert not off.passed and off.summary["metrics"]["fell_at_s"] is not None
+    assert 6.4 < off.summary["metrics"]["fell_at_s"] < 9.0, off.summary["metrics"]["fell_at_s"]

@@ -32,7 +32,7 @@ PLANNER_KEYS = {"alpha", "T_bar_s", "L_bar_m", "L_max_m", "double_support_fracti
                 "foot_distance_m", "swing_height_m"}
 PLANT_KEYS = {"physics_rate_hz", "friction", "gui", "solver_iterations", "com_filter_gain",
               "flight_com_z_gain", "running_stance_vz_gain", "flight_com_vx_gain",
-              "flight_com_vy_gain"}
+              "flight_com_vy_gain", "flight_attitude_gain"}
 UNITS = {"_s": " s", "_m": " m", "_mps": "m/s", "_N": " N", "_deg": "deg", "_rad": "rad",
          "_radps": "rad/s", "_hz": "Hz", "_kg": "kg", "_mps2": "m/s^2"}
 

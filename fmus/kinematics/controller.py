@@ -30,6 +30,7 @@ from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.heading import HeadingCorrection
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
+from ismpc.fmus.kinematics.attitude import base_pitch_rad, turned_against_pitch
 from ismpc.fmus.kinematics.stabiliser import RunStabiliser, SupportFeedback
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
 from ismpc.fmus.kinematics.toe_off import crouched, heel_lift_motion, heel_lift_start_s, steps_down
@@ -148,7 +149,7 @@ class KinematicController:
                  clearance: SoleClearance | None = None, toe_off_foot_length_m: float | None = None,
                  crouch_lean: CrouchLean | None = None, crouch_heel_lift_below_m: float | None = None,
                  arm_swing: ArmSwing | None = None, stabiliser: RunStabiliser | None = None,
-                 heading_time_constant_s: float | None = None) -> None:
+                 heading_time_constant_s: float | None = None, flight_attitude_gain: float = 0.0) -> None:
         if delta_s <= 0.0:
             raise ConfigError(f"delta_s = {delta_s} s: the control period must be positive")
         if swing_height_m < 0.0:
@@ -169,6 +170,9 @@ class KinematicController:
             raise ConfigError(f"heading_time_constant_s = {heading_time_constant_s} s: give a positive "
                               "time constant, or None for no heading correction")
         self.heading_time_constant_s = heading_time_constant_s
+        if not 0.0 <= flight_attitude_gain <= 1.0:
+            raise ConfigError(f"flight_attitude_gain = {flight_attitude_gain}: give a gain in [0, 1] (0: off)")
+        self.flight_attitude_gain = flight_attitude_gain
         self._arm_joints = () if arm_swing is None else tuple(
             self.ik.joint_names.index(n) for n in (arm_swing.left_joint, arm_swing.right_joint))
         self.iterations_per_tick = iterations_per_tick
@@ -262,7 +266,7 @@ class KinematicController:
         next_footstep: the MPC's adapted landing footstep (x, y, z, yaw, slope) of the step
         after the current one; None uses the plan's. feedback: the plant's measurement at the
         previous tick, for the running stabiliser (ignored without one, in flights and in plans
-        that do not run).
+        that do not run), the heading correction and, in flights, the attitude feedback.
         """
         if self.state is None:
             raise ConfigError("KinematicController.step called before reset(): reset it on the robot's feet")
@@ -316,6 +320,8 @@ class KinematicController:
                 if foot.lifted is not None:
                     poses[side], twists[side] = foot.lifted
                     foot.lifted = poses[side]
+        if schedule.phase == "flight":
+            poses = self._attitude_corrected(poses, np.asarray(com_ref_position_m, dtype=float), feedback)
         # the chest leans toward the lean of the plan's height at a bounded rate (from upright at reset);
         # a plan that runs keeps the trunk upright (the lean is a walking crouch's)
         lean_target_rad = (0.0 if self.crouch_lean is None or plan_runs
@@ -367,6 +373,15 @@ class KinematicController:
                     measured - foot.yaw_rad, np.array([foot.x_m, foot.y_m]), max(t_s - self.state.t_s, 0.0),
                     self.heading_time_constant_s, anchor)
         return self.state.heading
+
+    def _attitude_corrected(self, poses: dict[str, FootPose], com_m: np.ndarray,
+                            feedback: SupportFeedback | None) -> dict[str, FootPose]:
+        """In a flight, the sole targets turned against the measured base pitch error (attitude.py);
+        unchanged without the gain or without a measured pitch."""
+        if self.flight_attitude_gain == 0.0 or feedback is None or not math.isfinite(feedback.base_pitch_rad):
+            return poses
+        error_rad = self.flight_attitude_gain * (feedback.base_pitch_rad - base_pitch_rad(self.state.q[3:7]))
+        return {side: turned_against_pitch(pose, com_m, error_rad) for side, pose in poses.items()}
 
     def _stabilised(self, t_s: float, plan_runs: bool, schedule, com_m: np.ndarray,
                     com_mps: np.ndarray, feedback: SupportFeedback | None

@@ -34,6 +34,8 @@ class SupportFeedback:
     sole_yaw_rad: tuple[float, float] = (float("nan"), float("nan"))
     # measured (left, right) sole centre (x, y in m), NaN for a sole off the ground (heading correction)
     sole_position_m: tuple[tuple[float, float], tuple[float, float]] = ((float("nan"),) * 2, (float("nan"),) * 2)
+    # measured pitch of the base about the world y axis, nose-down positive, rad (flight attitude feedback)
+    base_pitch_rad: float = float("nan")
 
 
 @dataclass(frozen=True)
