@@ -169,8 +169,8 @@ def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot,
     first_kept = have_prev and support[0]
     prev_zmp = np.array([prev_x, prev_y])
     col = step - first_step
-    phi, B, D = interval_matrices(lambda_1ps2[:C], delta_s)
-    c_zmp, c_state, _ = stability_row(phi, B, D, omega)
+    phi, B = interval_matrices(lambda_1ps2[:C], delta_s)
+    c_zmp, c_state = stability_row(phi, B, omega)
     tw = tail_weights(omega, delta_s, col.shape[0] - 1 - C)
     Wv, c_xy, H1, q, a, b = _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept,
                                                 prev_zmp, alpha, beta, c_zmp, tw, c_state,
