@@ -3,6 +3,8 @@
 The point-mass VH-IP plant integrates the MPC's prediction model exactly with the first inputs,
 so every assertion here is about the MPC: its constraints, its stability and its tracking.
 """
+import functools
+
 import numpy as np
 import pytest
 
@@ -23,13 +25,19 @@ CASES = {
 }
 
 
-@pytest.fixture(scope="module", params=sorted(CASES))
-def run(request):
-    make, duration = CASES[request.param]
+@functools.lru_cache(maxsize=None)
+def closed_loop(name):
+    """(plan, outputs, states, mpc) of a case run once on the model plant, shared by the tests."""
+    make, duration = CASES[name]
     plan = make()
     outs, states, mpc = mp.closed_loop(plan, PARAMS, duration)
     assert len(outs) == int(round(duration / PARAMS.delta_s)), "the point mass fell"
-    return request.param, plan, outs, states, mpc
+    return plan, outs, states, mpc
+
+
+@pytest.fixture(scope="module", params=sorted(CASES))
+def run(request):
+    return (request.param, *closed_loop(request.param))
 
 
 def arrays(outs, states):
@@ -95,8 +103,8 @@ def test_on_ramps_the_com_runs_over_the_zmp_as_on_level_ground():
     """World coordinates (section 9): gravity is vertical and the ZMP lies on the patch, so a
     stance on an 8 deg ramp keeps the CoM as far from the ZMP as a level one; the patch frame's
     tangential gravity added to world coordinates would shift the ZMP by h sin(8 deg) = 9.7 cm."""
-    plan = mp.run_ramps()[0]
-    outs, states, mpc = mp.closed_loop(plan, PARAMS, 11.0)
+    plan, outs, states, mpc = closed_loop("ramps")
+    outs, states = outs[:1100], states[:1100]     # the first 11 s: the ramps, before the stop
     assert len(outs) == 1100 and mpc.state.fallbacks == 0
     support, _, com, zmp, _, _ = arrays(outs, states)
     slope = np.array([mp_slope(plan, o.t_s) for o in outs])

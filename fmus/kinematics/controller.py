@@ -25,12 +25,12 @@ from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.kinematics.arm_swing import ArmSwing
+from ismpc.fmus.kinematics.attitude import base_pitch_rad, turned_against_pitch
 from ismpc.fmus.kinematics.clearance import SoleClearance
 from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.heading import HeadingCorrection
 from ismpc.fmus.kinematics.ik import IkTargets, IkWeights, TaskErrors, WholeBodyIk
 from ismpc.fmus.kinematics.schedule import gait_schedule
-from ismpc.fmus.kinematics.attitude import base_pitch_rad, turned_against_pitch
 from ismpc.fmus.kinematics.stabiliser import RunStabiliser, SupportFeedback
 from ismpc.fmus.kinematics.swing import FootPose, SwingTrajectory, plan_swing, retarget_swing, sole_rotation
 from ismpc.fmus.kinematics.toe_off import crouched, heel_lift_motion, heel_lift_start_s, steps_down
