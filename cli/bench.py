@@ -4,7 +4,7 @@ Prints a table per section; with --json prints {"machine": {...}, "mpc": [rows],
 "cosim": [rows]} on stdout (progress goes to stderr unless --json or --quiet).
 median_ms / p95_ms are wall-clock times per tick (time.perf_counter), so on a busy
 machine they include preemption; cpu_median_ms is process CPU time. The BLAS is
-limited to one thread while measuring (ismpc.orchestrator.bench_machine).
+limited to one thread while measuring (ismpc.orchestrator.bench.machine).
 """
 from __future__ import annotations
 
@@ -52,7 +52,7 @@ def _json_safe(value):
 
 def run(args: argparse.Namespace) -> int:
     from ismpc.fmus.common.errors import IsmpcError
-    from ismpc.orchestrator.bench import ROBOTS, SECTIONS, BenchOptions, bench_report, format_report
+    from ismpc.orchestrator.bench.report import ROBOTS, SECTIONS, BenchOptions, bench_report, format_report
 
     def progress(text: str) -> None:
         print(f"ismpc bench: {text}", file=sys.stderr, flush=True)

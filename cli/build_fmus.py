@@ -18,7 +18,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from ismpc.fmus.build import build_fmus, fmu_variables_markdown, host_requirements_markdown
+    from ismpc.fmus.fmi.build import build_fmus, fmu_variables_markdown, host_requirements_markdown
     from ismpc.fmus.common.errors import IsmpcError
 
     kinds = tuple(args.only) if args.only else ("planner", "mpc", "kinematics")

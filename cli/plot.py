@@ -19,8 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ismpc.orchestrator.log import LogError
-    from ismpc.orchestrator.plots import make_plots
+    from ismpc.orchestrator.log.mcap_log import LogError
+    from ismpc.orchestrator.log.plots import make_plots
 
     notes: list[str] = []
     try:

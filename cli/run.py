@@ -27,8 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ismpc.orchestrator.batch import RunRequest, format_table, run_batch, write_junit
-    from ismpc.orchestrator.default_scenario import DEFAULT_SCENARIO_YAML
-    from ismpc.orchestrator.scenario import ScenarioError, load_scenario, parse_scenario
+    from ismpc.orchestrator.scenario.default import DEFAULT_SCENARIO_YAML
+    from ismpc.orchestrator.scenario.load import ScenarioError, load_scenario, parse_scenario
 
     if args.jobs < 1:
         print("ismpc run: --jobs must be >= 1", file=sys.stderr)

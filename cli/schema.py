@@ -4,8 +4,8 @@ from __future__ import annotations
 import argparse
 import json
 
-from ismpc.orchestrator.scenario_keys import keys_markdown
-from ismpc.orchestrator.schema import scenario_json_schema
+from ismpc.orchestrator.scenario.keys import keys_markdown
+from ismpc.orchestrator.scenario.schema import scenario_json_schema
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

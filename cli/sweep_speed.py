@@ -56,7 +56,7 @@ def _bad_options(args: argparse.Namespace) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     from ismpc.orchestrator.batch import RunRequest, run_batch
-    from ismpc.orchestrator.scenario import ScenarioError, parse_scenario
+    from ismpc.orchestrator.scenario.load import ScenarioError, parse_scenario
     from ismpc.orchestrator.sweep import (format_sweep, friction_overrides, run_steady_speed_mps,
                                           sweep_json, sweep_result, sweep_scenario_yaml)
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ismpc.orchestrator.scenario import validate_file
+from ismpc.orchestrator.scenario.load import validate_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

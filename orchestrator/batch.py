@@ -9,7 +9,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from .scenario_types import Scenario
+from ismpc.orchestrator.scenario.types import Scenario
 
 
 @dataclass(frozen=True)
@@ -24,7 +24,7 @@ class RunRequest:
 
 def run_one(req: RunRequest) -> dict:
     """Run one scenario (in this or a worker process) and make its plots; returns the summary."""
-    from .runner import run_scenario
+    from ismpc.orchestrator.runner import run_scenario
 
     result = run_scenario(req.scenario, req.runs_dir, plant=req.plant, gui=req.gui,
                           controllers=req.controllers)
@@ -32,7 +32,7 @@ def run_one(req: RunRequest) -> dict:
     summary["run_dir"] = str(result.run_dir)
     if req.plots:
         try:
-            from .plots import make_plots
+            from ismpc.orchestrator.log.plots import make_plots
 
             summary["plots"] = [str(p) for p in make_plots(result.run_dir / "log.mcap",
                                                            on_note=lambda note: None)]

@@ -4,11 +4,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..fmus.common.errors import ConfigError
-from ..fmus.mpc.params import MpcParams
-from ..fmus.planner import PlannerParams, hrp4_planner_params, op3_planner_params
-from ..robots import RobotSpec, load_robot
-from .scenario_types import Scenario
+from ismpc.fmus.common.errors import ConfigError
+from ismpc.fmus.mpc.params import MpcParams
+from ismpc.fmus.planner import PlannerParams, hrp4_planner_params, op3_planner_params
+from ismpc.robots import RobotSpec, load_robot
+from ismpc.orchestrator.scenario.types import Scenario
 
 _PLANNER_DEFAULTS = {"hrp4": hrp4_planner_params, "op3": op3_planner_params}
 

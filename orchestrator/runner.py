@@ -14,19 +14,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fmus.common.errors import IsmpcError
-from .blas_threads import single_blas_thread
-from ..fmus.mpc import ComState
-from .chain import InProcessChain
-from .config import resolve
-from .criteria import RunRecord, evaluate_criteria, record_metrics
-from .mpc_state import is_running_stance, mpc_com_state
-from .log import McapLog
-from .log_topics import footstep_payload
-from .plants import make_plant
-from .quiet import native_stdout_to_stderr
-from .scenario_types import Scenario
-from .summary import build_summary, write_summary
+from ismpc.fmus.common.errors import IsmpcError
+from ismpc.orchestrator.blas_threads import single_blas_thread
+from ismpc.fmus.mpc import ComState
+from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
+from ismpc.orchestrator.config import resolve
+from ismpc.orchestrator.scenario.criteria import RunRecord, evaluate_criteria, record_metrics
+from ismpc.orchestrator.plant.mpc_state import is_running_stance, mpc_com_state
+from ismpc.orchestrator.log.mcap_log import McapLog
+from ismpc.orchestrator.log.topics import footstep_payload
+from ismpc.orchestrator.plant.adapters import make_plant
+from ismpc.orchestrator.quiet import native_stdout_to_stderr
+from ismpc.orchestrator.scenario.types import Scenario
+from ismpc.orchestrator.summary import build_summary, write_summary
 
 
 @dataclass
@@ -96,7 +96,7 @@ def make_chain(cfg, controllers: str, plant: str = "model"):
     """The controller chain: the cores in-process, or their FMUs through FMPy (with the
     kinematics FMU for the physics plant only)."""
     if controllers == "fmu":
-        from .cosim import FmuChain
+        from ismpc.orchestrator.cosim.fmu_chain import FmuChain
 
         return FmuChain(cfg, kinematics=(plant == "pybullet"))
     return InProcessChain(cfg)

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .criteria import CriterionResult
+from ismpc.orchestrator.scenario.criteria import CriterionResult
 
 SUMMARY_FILE = "summary.json"
 

@@ -20,7 +20,7 @@ than of the start:
   flights, and HRP-4 fell in the first flights (at 5.1-5.2 s at each friction in PyBullet,
   T_bar 0.6 s), while a step to 0.9 m/s starts the running cleanly;
 - the MPC's vertical CoM state is pulled to the measured one in flights (the plant's
-  flight_com_z_gain, FLIGHT_COM_Z_GAIN = 0.3; orchestrator/mpc_state.py), beside the default
+  flight_com_z_gain, FLIGHT_COM_Z_GAIN = 0.3; orchestrator/plant/mpc_state.py), beside the default
   pull of its vertical velocity on running stances (running_stance_vz_gain 0.6): with the MPC
   open loop the robot lands 70-80 ms late in every stance at 1.6 m/s (its take-off is faster
   upward than the MPC's, its apex higher); with both the landings come within 10-20 ms of the
@@ -127,7 +127,7 @@ def run_steady_speed_mps(run_dir: str | None, ended_early: bool) -> float | None
     without a readable log."""
     if ended_early or run_dir is None:
         return None
-    from .log import LogError, read_log, series
+    from ismpc.orchestrator.log.mcap_log import LogError, read_log, series
 
     try:
         data = read_log(f"{run_dir}/log.mcap", topics=["/plant/state"])

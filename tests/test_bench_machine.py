@@ -6,9 +6,9 @@ import os
 import numpy as np
 import pytest
 
-from ismpc.orchestrator.bench import format_table
-from ismpc.orchestrator.bench_case import delta_ratios, time_stats
-from ismpc.orchestrator.bench_machine import cpu_model
+from ismpc.orchestrator.bench.report import format_table
+from ismpc.orchestrator.bench.case import delta_ratios, time_stats
+from ismpc.orchestrator.bench.machine import cpu_model
 from ismpc.orchestrator.blas_threads import blas_thread_counts, single_blas_thread
 
 
@@ -53,7 +53,7 @@ def test_format_table_aligns_and_marks_missing_values():
 
 
 def test_a_registered_row_function_joins_its_section(monkeypatch):
-    from ismpc.orchestrator import bench
+    from ismpc.orchestrator.bench import report as bench
 
     seen = []
 

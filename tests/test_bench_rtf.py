@@ -1,8 +1,8 @@
 """The walking-run rows of `ismpc bench`: both controller routes walk the same way in PyBullet."""
 import pytest
 
-from ismpc.orchestrator.bench import BenchOptions
-from ismpc.orchestrator.bench_rtf import WALK_S, walking_rtf_rows
+from ismpc.orchestrator.bench.report import BenchOptions
+from ismpc.orchestrator.bench.rtf import WALK_S, walking_rtf_rows
 
 
 def test_walking_rows_measure_both_routes_on_a_completed_walk():

@@ -4,8 +4,8 @@ from __future__ import annotations
 import pytest
 
 from ismpc.fmus.common.errors import ConfigError
-from ismpc.orchestrator.bench_case import RUN_SPEED_MPS, running_case
-from ismpc.orchestrator.bench_mpc import available_solvers, bench_mpc
+from ismpc.orchestrator.bench.case import RUN_SPEED_MPS, running_case
+from ismpc.orchestrator.bench.mpc import available_solvers, bench_mpc
 
 TICKS = 60
 MAX_COM_DIFF_M = 1e-5

@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from ismpc.cli.main import main
-from ismpc.orchestrator.log import read_log
+from ismpc.orchestrator.log.mcap_log import read_log
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = sorted((ROOT / "scenarios").rglob("*.yaml"))

@@ -7,24 +7,24 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ismpc.fmus import fmi_mpc_io, fmi_planner_io
+from ismpc.fmus.fmi import mpc_io as fmi_mpc_io, planner_io as fmi_planner_io
 from ismpc.fmus.common.errors import ConfigError, IsmpcError
 from ismpc.fmus.common.plan import Plan
-from ismpc.fmus.fmi_kinematics_io import make_controller, start_com, start_soles
-from ismpc.fmus.fmi_plan_codec import N_PLAN
+from ismpc.fmus.fmi.kinematics_io import make_controller, start_com, start_soles
+from ismpc.fmus.fmi.plan_codec import N_PLAN
 from ismpc.fmus.kinematics import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.fmus.mpc import ComState, VhipPlant
 from ismpc.fmus.mpc.params import MpcParams
 from ismpc.fmus.planner import PlannerParams, window
-from ismpc.orchestrator.chain import InProcessChain
+from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
 from ismpc.orchestrator.config import resolve
-from ismpc.orchestrator.cosim import CosimError, FmuChain, built_fmu_dir
-from ismpc.orchestrator.cosim_params import check_fmu_parameters, kinematics_parameters
-from ismpc.orchestrator.cosim_plan import plan_changed
-from ismpc.orchestrator.cosim_slave import FmuInstance
-from ismpc.orchestrator.plants import initial_feet
-from ismpc.orchestrator.scenario import load_scenario, parse_scenario
+from ismpc.orchestrator.cosim.fmu_chain import CosimError, FmuChain, built_fmu_dir
+from ismpc.orchestrator.cosim.params import check_fmu_parameters, kinematics_parameters
+from ismpc.orchestrator.cosim.plan import plan_changed
+from ismpc.orchestrator.cosim.slave import FmuInstance
+from ismpc.orchestrator.plant.adapters import initial_feet
+from ismpc.orchestrator.scenario.load import load_scenario, parse_scenario
 
 DELTA_S = 0.01
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"

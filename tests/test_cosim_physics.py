@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 
 from ismpc.fmus.mpc import ComState
-from ismpc.orchestrator.chain import InProcessChain
+from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
 from ismpc.orchestrator.config import resolve
-from ismpc.orchestrator.cosim import FmuChain
-from ismpc.orchestrator.plants import make_plant
-from ismpc.orchestrator.scenario import load_scenario
+from ismpc.orchestrator.cosim.fmu_chain import FmuChain
+from ismpc.orchestrator.plant.adapters import make_plant
+from ismpc.orchestrator.scenario.load import load_scenario
 
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "hrp4_walk_flat.yaml"
 
@@ -104,7 +104,7 @@ def test_ismpc_run_through_the_fmus_is_the_in_process_run_to_the_bit(tmp_path):
     and the first step it is 1e-6 m in the CoM at 1 s, and the run falls at its end. The time
     compared reaches the first running steps (from 2.4 s): flights, and on their supports the
     running stabiliser and the heading correction fed by the measured CoP and sole yaws."""
-    from ismpc.orchestrator.log import read_log
+    from ismpc.orchestrator.log.mcap_log import read_log
     from ismpc.orchestrator.runner import run_scenario
 
     seconds, delta = 3.2, 0.01

@@ -6,12 +6,12 @@ from dataclasses import replace
 import pytest
 
 from ismpc.fmus.common.errors import ConfigError
-from ismpc.fmus.fmi_kinematics_io import N_JOINTS
-from ismpc.fmus.fmi_kinematics_io import VARIABLES as KINEMATICS
-from ismpc.fmus.fmi_mpc_io import VARIABLES as MPC
-from ismpc.fmus.fmi_plan_codec import N_PLAN, PLAN_FIELDS, plan_variables
-from ismpc.fmus.fmi_planner_io import VARIABLES as PLANNER
-from ismpc.orchestrator.wiring import (Connection, WiringError, WiringTable, chain_wiring,
+from ismpc.fmus.fmi.kinematics_io import N_JOINTS
+from ismpc.fmus.fmi.kinematics_io import VARIABLES as KINEMATICS
+from ismpc.fmus.fmi.mpc_io import VARIABLES as MPC
+from ismpc.fmus.fmi.plan_codec import N_PLAN, PLAN_FIELDS, plan_variables
+from ismpc.fmus.fmi.planner_io import VARIABLES as PLANNER
+from ismpc.orchestrator.cosim.wiring import (Connection, WiringError, WiringTable, chain_wiring,
                                        check_wiring)
 
 FMUS = {"planner": PLANNER, "mpc": MPC, "kinematics": KINEMATICS}

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from ismpc.fmus.common.errors import IsmpcError
-from ismpc.orchestrator.criteria import (CriterionResult, RunRecord, com_x_speed_mps,
+from ismpc.orchestrator.scenario.criteria import (CriterionResult, RunRecord, com_x_speed_mps,
                                          evaluate_criteria, flight_counts, flights_landed_early, max_speed_mps,
                                          record_metrics)
-from ismpc.orchestrator.scenario import Criteria
+from ismpc.orchestrator.scenario.load import Criteria
 from ismpc.orchestrator.summary import METRICS, build_summary, write_summary
 
 DT_S = 0.01

@@ -8,9 +8,9 @@ from xml.etree.ElementTree import fromstring
 import pytest
 from fmpy.validation import validate_fmu
 
-from ismpc.fmus.fmi_plan_codec import N_PLAN
-from ismpc.fmus.fmi_kinematics_io import JOINT_NAMES
-from ismpc.fmus.build import FMUS, fmu_variables_markdown, host_requirements_markdown, variable_table
+from ismpc.fmus.fmi.plan_codec import N_PLAN
+from ismpc.fmus.fmi.kinematics_io import JOINT_NAMES
+from ismpc.fmus.fmi.build import FMUS, fmu_variables_markdown, host_requirements_markdown, variable_table
 from test_fmu_support import built_fmus
 
 KINDS = ("planner", "mpc", "kinematics")
@@ -102,8 +102,8 @@ def test_built_fmus_are_kept_per_source_hash_and_copied(tmp_path, monkeypatch):
     """build_fmu keeps the FMU it built under $ISMPC_CACHE_DIR/fmus/<bundle name>-.../ and
     hands out copies of it; the bundle name is a hash of the bundled sources, so a change of
     them builds anew. cache=False builds in place without touching the kept one."""
-    from ismpc.fmus.build import FMUS, build_fmu, fmu_cache_dir
-    from ismpc.fmus.fmi_bundle import bundle_name
+    from ismpc.fmus.fmi.build import FMUS, build_fmu, fmu_cache_dir
+    from ismpc.fmus.fmi.bundle import bundle_name
 
     monkeypatch.setenv("ISMPC_CACHE_DIR", str(tmp_path / "cache"))
     first = build_fmu("planner", tmp_path / "a")
@@ -122,7 +122,7 @@ import fmpy
 fmpy.simulate_fmu(sys.argv[1], step_size=0.01, stop_time=0.02)
 import pythonfmu
 assert "/resources/pythonfmu/" in pythonfmu.__file__, pythonfmu.__file__   # the FMU's own copy
-from ismpc.fmus.build import build_fmu
+from ismpc.fmus.fmi.build import build_fmu
 fmu = build_fmu("kinematics", Path(sys.argv[2]), cache=False)
 print("\n".join(zipfile.ZipFile(fmu).namelist()))
 """

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from ismpc.fmus.fmi_kinematics_io import JOINT_NAMES
-from ismpc.fmus.fmi_mpc_io import PHASE_CODES, SUPPORT_CODES
-from ismpc.fmus.fmi_plan_codec import decode_plan, encode_plan, plan_variables
-from ismpc.fmus.fmi_ssp import chain_connections, write_ssp
-from ismpc.fmus.fmi_terrain_codec import terrain_to_text
+from ismpc.fmus.fmi.kinematics_io import JOINT_NAMES
+from ismpc.fmus.fmi.mpc_io import PHASE_CODES, SUPPORT_CODES
+from ismpc.fmus.fmi.plan_codec import decode_plan, encode_plan, plan_variables
+from ismpc.fmus.fmi.ssp import chain_connections, write_ssp
+from ismpc.fmus.fmi.terrain_codec import terrain_to_text
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.common.terrain import Overhang, Patch, Terrain
 from ismpc.fmus.kinematics import KinematicController, PhaseInfo
@@ -210,7 +210,7 @@ def test_ssp_of_the_controller_chain_runs_in_libcosim(fmu_dir, tmp_path):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
 
-    from ismpc.fmus.build import variable_table
+    from ismpc.fmus.fmi.build import variable_table
 
     connections = chain_connections({k: variable_table(k) for k in ("planner", "mpc", "kinematics")})
     wired = {(a, b) for a, _, b, _ in connections}

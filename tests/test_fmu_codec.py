@@ -10,11 +10,11 @@ import pytest
 from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Footstep, Plan, Region
 from ismpc.fmus.common.terrain import Overhang, Patch, Ramp, Terrain
-from ismpc.fmus.fmi_bundle import rewrite_imports
-from ismpc.fmus.fmi_model_description import fix_model_description
-from ismpc.fmus.fmi_plan_codec import N_PLAN, decode_plan, encode_plan, plan_variables
-from ismpc.fmus.fmi_terrain_codec import footsteps_from_text, terrain_from_text, terrain_to_text
-from ismpc.fmus.fmi_variables import FmiVar
+from ismpc.fmus.fmi.bundle import rewrite_imports
+from ismpc.fmus.fmi.model_description import fix_model_description
+from ismpc.fmus.fmi.plan_codec import N_PLAN, decode_plan, encode_plan, plan_variables
+from ismpc.fmus.fmi.terrain_codec import footsteps_from_text, terrain_from_text, terrain_to_text
+from ismpc.fmus.fmi.variables import FmiVar
 from test_fmu_support import walking_plan
 
 
@@ -157,7 +157,7 @@ def test_import_rewriting_redirects_only_absolute_ismpc_imports():
 
 
 def test_mpc_output_mapping_keeps_plan_values_where_nothing_is_adapted():
-    from ismpc.fmus.fmi_mpc_io import output_values
+    from ismpc.fmus.fmi.mpc_io import output_values
     from ismpc.fmus.mpc import ComState, IsMpc
     from ismpc.robots import load_robot
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from ismpc.fmus.fmi_plan_codec import encode_plan
+from ismpc.fmus.fmi.plan_codec import encode_plan
 from ismpc.fmus.mpc import ComState, IsMpc
 from ismpc.robots import load_robot
 from test_fmu_support import built_fmus, walking_plan
@@ -94,7 +94,7 @@ for n in range(2):                 # FMPy unpacks each simulation into a new tem
         shutil.rmtree(folder.split("/resources/")[0], ignore_errors=True)
 print(json.dumps(out), flush=True)
 # every instance is freed: leave without finalising the interpreter the FMUs ran in (native
-# extensions may crash in their exit handlers then, see ismpc.fmus.build)
+# extensions may crash in their exit handlers then, see ismpc.fmus.fmi.build)
 os._exit(0)
 """
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from ismpc.fmus.fmi_plan_codec import encode_plan
+from ismpc.fmus.fmi.plan_codec import encode_plan
 from ismpc.fmus.mpc import ComState, IsMpc
 from ismpc.robots import load_robot
 from test_fmu_support import FmpySlave, built_fmus, cosim_initial_values, run_fmpy, walking_plan

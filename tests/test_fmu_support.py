@@ -17,7 +17,7 @@ _BUILT: dict[str, Path] = {}
 
 def built_fmus(tmp_path_factory) -> Path:
     """Folder holding planner.fmu, mpc.fmu and kinematics.fmu, built once per test session."""
-    from ismpc.fmus.build import build_fmus
+    from ismpc.fmus.fmi.build import build_fmus
 
     key = str(tmp_path_factory.getbasetemp())
     if key not in _BUILT:

@@ -9,10 +9,10 @@ import numpy as np
 from ismpc.fmus.kinematics import controller as controller_module
 from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
 from ismpc.fmus.mpc import ComState
-from ismpc.orchestrator.chain import InProcessChain
+from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
 from ismpc.orchestrator.config import resolve
-from ismpc.orchestrator.plants import adapted_next_footstep, initial_feet, make_plant
-from ismpc.orchestrator.scenario import load_scenario
+from ismpc.orchestrator.plant.adapters import adapted_next_footstep, initial_feet, make_plant
+from ismpc.orchestrator.scenario.load import load_scenario
 
 RUN_RAMPS = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "run_ramps.yaml"
 

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from ismpc.orchestrator import log_synthetic as syn
-from ismpc.orchestrator.log import LogError, McapLog, read_log, series
-from ismpc.orchestrator.log_topics import TOPIC_SCHEMAS, footstep_payload, validation_errors
+from ismpc.orchestrator.log import synthetic as syn
+from ismpc.orchestrator.log.mcap_log import LogError, McapLog, read_log, series
+from ismpc.orchestrator.log.topics import TOPIC_SCHEMAS, footstep_payload, validation_errors
 
 DELTA_S = 0.01
 DURATION_S = 3.0

@@ -10,7 +10,7 @@ import time
 import pytest
 from mcap.reader import make_reader
 
-from ismpc.orchestrator.log import read_log
+from ismpc.orchestrator.log.mcap_log import read_log
 
 DELTA_S = 0.01
 
@@ -18,8 +18,8 @@ DELTA_S = 0.01
 # raises after `raise_after` ticks when that is > 0; reports what it wrote.
 CHILD = r"""
 import sys, time
-from ismpc.orchestrator.log import McapLog
-from ismpc.orchestrator.log_synthetic import tick_messages
+from ismpc.orchestrator.log.mcap_log import McapLog
+from ismpc.orchestrator.log.synthetic import tick_messages
 path, raise_after = sys.argv[1], int(sys.argv[2])
 log = McapLog(path)
 try:

@@ -4,7 +4,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ismpc.orchestrator.config import PlantConfig
-from ismpc.orchestrator.mpc_state import mpc_com_state
+from ismpc.orchestrator.plant.mpc_state import mpc_com_state
 
 PRED = (np.array([1.0, 0.1, 0.78]), np.array([0.9, 0.0, -0.3]))
 
@@ -70,7 +70,7 @@ def test_the_filter_gain_acts_on_every_axis_and_the_larger_gain_on_z_in_flight()
 
 def test_a_running_stance_is_a_single_support_on_a_footstep_left_by_a_flight():
     from ismpc.fmus.common.plan import Footstep, Plan
-    from ismpc.orchestrator.mpc_state import is_running_stance
+    from ismpc.orchestrator.plant.mpc_state import is_running_stance
 
     plan = Plan((Footstep(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, "walk", 0.7, "both"),
                  Footstep(0.15, 0.09, 0.0, 0.0, 1.0, 0.5, 0.2, "walk", 0.7, "left"),

@@ -9,7 +9,7 @@ anchor: 0.96 of the command with them, 0.87 without, the landings 70-80 ms late)
 from __future__ import annotations
 
 from ismpc.orchestrator.runner import run_scenario
-from ismpc.orchestrator.scenario import parse_scenario
+from ismpc.orchestrator.scenario.load import parse_scenario
 from ismpc.orchestrator.sweep import DISTANCE_M, run_steady_speed_mps, sweep_scenario_yaml
 
 SPEED_MPS = 1.6

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ismpc.orchestrator.log import read_log, series
+from ismpc.orchestrator.log.mcap_log import read_log, series
 from ismpc.orchestrator.runner import run_scenario
-from ismpc.orchestrator.scenario import load_scenario
+from ismpc.orchestrator.scenario.load import load_scenario
 
 RAMPS_4DEG = Path(__file__).resolve().parent.parent / "scenarios" / "hrp4_run_ramps_4deg.yaml"
 

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ismpc.orchestrator.log import read_log, series
+from ismpc.orchestrator.log.mcap_log import read_log, series
 from ismpc.orchestrator.runner import run_scenario
-from ismpc.orchestrator.scenario import load_scenario
+from ismpc.orchestrator.scenario.load import load_scenario
 
 RUN_FLAT = Path(__file__).resolve().parent.parent / "scenarios" / "paper" / "run_flat.yaml"
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from ismpc.orchestrator import runner
-from ismpc.orchestrator.plants import PybulletPhysicsPlant, make_plant
-from ismpc.orchestrator.scenario import parse_scenario
+from ismpc.orchestrator.plant.adapters import PybulletPhysicsPlant, make_plant
+from ismpc.orchestrator.scenario.load import parse_scenario
 
 STAIRS = Path(__file__).resolve().parents[1] / "scenarios" / "hrp4_stairs.yaml"
 COM_HEIGHT_M = 0.68

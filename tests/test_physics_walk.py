@@ -13,10 +13,10 @@ import pytest
 
 from ismpc.fmus.mpc.params import GRAVITY_MPS2
 from ismpc.orchestrator import runner
-from ismpc.orchestrator.chain import InProcessChain
+from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
 from ismpc.orchestrator.config import resolve
-from ismpc.orchestrator.plants import PybulletPhysicsPlant, make_plant
-from ismpc.orchestrator.scenario import parse_scenario
+from ismpc.orchestrator.plant.adapters import PybulletPhysicsPlant, make_plant
+from ismpc.orchestrator.scenario.load import parse_scenario
 
 
 @dataclass

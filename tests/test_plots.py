@@ -6,9 +6,9 @@ import pytest
 from matplotlib.image import imread
 
 from ismpc.cli.main import main
-from ismpc.orchestrator import log_synthetic as syn
-from ismpc.orchestrator.log import read_log, series
-from ismpc.orchestrator.plots import (
+from ismpc.orchestrator.log import synthetic as syn
+from ismpc.orchestrator.log.mcap_log import read_log, series
+from ismpc.orchestrator.log.plots import (
     DPI, FIGURE_SIZE_IN, figure_com_height, figure_grf, figure_sagittal_velocity, figure_xy,
     footstep_corners, make_plots, planned_footsteps, PlotSkipped,
 )

@@ -2,7 +2,7 @@
 import re
 from pathlib import Path
 
-from ismpc.fmus.build import build_fmus, fmu_variables_markdown, host_requirements_markdown
+from ismpc.fmus.fmi.build import build_fmus, fmu_variables_markdown, host_requirements_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()

@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from ismpc.cli.main import main
-from ismpc.orchestrator.schema import scenario_json_schema
+from ismpc.orchestrator.scenario.schema import scenario_json_schema
 
 DATA = Path(__file__).parent / "data"
 

@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 
 from ismpc.fmus.common.terrain import Overhang, Patch, Ramp, Terrain
-from ismpc.orchestrator.scenario import (CommandSegment, Criteria, FootstepSpec, Push, Scenario,
+from ismpc.orchestrator.scenario.load import (CommandSegment, Criteria, FootstepSpec, Push, Scenario,
                                          ScenarioError, default_com_height_m, load_scenario,
                                          parse_scenario)
 

@@ -1,7 +1,7 @@
 """Every rejection rule of scenario files: the message, the line and the key path."""
 import pytest
 
-from ismpc.orchestrator.scenario import validate_file, validate_text
+from ismpc.orchestrator.scenario.load import validate_file, validate_text
 
 BASE = "robot: hrp4\nduration_s: 10\ncommand:\n  - {t_s: 0, vx_mps: 0.3}\n"   # lines 1-4
 FOOT = "  - {x_m: 0.1, y_m: -0.1, single_support_s: 0.5, transition_s: 0.2, mode: walk}\n"
@@ -255,7 +255,7 @@ def test_mangled_files_give_problems_never_exceptions():
     import random
     from pathlib import Path
 
-    from ismpc.orchestrator.scenario import Scenario, ScenarioError, parse_scenario
+    from ismpc.orchestrator.scenario.load import Scenario, ScenarioError, parse_scenario
 
     text = (Path(__file__).parent / "data" / "scenario_example_both.yaml").read_text()
     rng = random.Random(0)

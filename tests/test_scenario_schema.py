@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 from ismpc.fmus.mpc.params import MpcParams
-from ismpc.orchestrator.scenario import keys_markdown, validate_text
-from ismpc.orchestrator.schema import scenario_json_schema
+from ismpc.orchestrator.scenario.load import keys_markdown, validate_text
+from ismpc.orchestrator.scenario.schema import scenario_json_schema
 
 SCHEMA = scenario_json_schema()
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from ismpc.orchestrator.scenario import load_scenario, validate_file
+from ismpc.orchestrator.scenario.load import load_scenario, validate_file
 from ismpc.robots import load_robot
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[1] / "scenarios"

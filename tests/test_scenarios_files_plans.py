@@ -18,7 +18,7 @@ from ismpc.fmus.planner import (CommandSchedule, ElevationMap, PlannerParams, St
                                 VelocityCommand, VelocityPlanner, explicit_plan, support_at)
 from ismpc.fmus.planner.stance import foot_of_centre_m
 from ismpc.orchestrator.config import resolve
-from ismpc.orchestrator.scenario import load_scenario
+from ismpc.orchestrator.scenario.load import load_scenario
 from ismpc.robots import load_robot
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[1] / "scenarios"

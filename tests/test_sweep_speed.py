@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ismpc.cli.main import main
-from ismpc.orchestrator.scenario import parse_scenario
+from ismpc.orchestrator.scenario.load import parse_scenario
 from ismpc.orchestrator.sweep import (DEFAULT_SPEEDS_MPS, DISTANCE_M, RUN_START_MPS, STEADY_WINDOW_S,
                                       WALK_MPS, WALK_S,
                                       friction_overrides, steady_speed_mps, sweep_result,

@@ -63,7 +63,7 @@ class Plan:
     footsteps: tuple[Footstep, ...]
 
     def __post_init__(self) -> None:
-        from .errors import PlanError
+        from ismpc.fmus.common.errors import PlanError
 
         if not self.footsteps:
             raise PlanError("a plan needs at least one footstep (the current support)")

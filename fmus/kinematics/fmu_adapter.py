@@ -1,12 +1,12 @@
 """FMI 2.0 co-simulation slave of the kinematic controller (pythonfmu): a thin adapter.
 
 The initialisation resets the controller standing on the start sole poses
-(use_start_pose: the plant's start, ismpc.orchestrator.plants.initial_feet) or on
+(use_start_pose: the plant's start, ismpc.orchestrator.plant.adapters.initial_feet) or on
 the posture's own standing feet at start_x_m, start_y_m, start_yaw_rad, and
 outputs that posture. do_step(t, h) computes the joint targets for t + h, the time of the
 MPC's CoM prediction (com_ref_* inputs), from the plan window and the MPC's
 adapted next footstep. The communication step must equal the control period.
-Variables: ismpc.fmus.fmi_kinematics_io. No Python exception crosses FMI: a
+Variables: ismpc.fmus.fmi.kinematics_io. No Python exception crosses FMI: a
 failing step is logged and do_step returns False (fmi2Discard); an invalid
 parameter is logged with fmi2Error status at the initialisation, and every step
 then fails with that message.
@@ -18,12 +18,12 @@ import traceback
 from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
-from ismpc.fmus.fmi_kinematics_io import (VARIABLES, com_reference, make_controller, next_footstep,
+from ismpc.fmus.fmi.kinematics_io import (VARIABLES, com_reference, make_controller, next_footstep,
                                           output_values, phase_info, start_com, start_soles,
                                           support_feedback)
-from ismpc.fmus.fmi_plan_codec import decode_plan
-from ismpc.fmus.fmi_resources import bind_resources
-from ismpc.fmus.fmi_variables import initial_values, register_variables
+from ismpc.fmus.fmi.plan_codec import decode_plan
+from ismpc.fmus.fmi.resources import bind_resources
+from ismpc.fmus.fmi.variables import initial_values, register_variables
 
 _PLAN_PREFIX = ("plan[", "plan_count")
 

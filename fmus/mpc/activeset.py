@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from .jit import kernel
-from .qp import INF, Problem, Solution
+from ismpc.fmus.mpc.jit import kernel
+from ismpc.fmus.mpc.qp import INF, Problem, Solution
 
 SOLVED, FAILED, MAX_ITER = 0, 1, 2
 _STATUS = ("ACTIVESET_SOLVED", "ACTIVESET_FAILED", "ACTIVESET_MAX_ITER")

@@ -13,9 +13,9 @@ import time
 
 import numpy as np
 
-from .activeset import cho_solve
-from .jit import kernel
-from .qp import Problem, Solution
+from ismpc.fmus.mpc.activeset import cho_solve
+from ismpc.fmus.mpc.jit import kernel
+from ismpc.fmus.mpc.qp import Problem, Solution
 
 
 @kernel

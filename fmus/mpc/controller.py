@@ -6,14 +6,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..common.plan import Plan
-from .activeset import factor_hessian, shifted_working_set, solve_active_set
-from .boxqp import solve_box_qp
-from .horizontal import build_qp_xy, relax_stability
-from .params import MpcParams
-from .qp import make_backend
-from .timeline import FLIGHT, PHASE_NAMES, sample_plan
-from .vertical import VerticalModel, build_qp_z, ramp_rise_m, vertical_prediction
+from ismpc.fmus.common.plan import Plan
+from ismpc.fmus.mpc.activeset import factor_hessian, shifted_working_set, solve_active_set
+from ismpc.fmus.mpc.boxqp import solve_box_qp
+from ismpc.fmus.mpc.horizontal import build_qp_xy, relax_stability
+from ismpc.fmus.mpc.params import MpcParams
+from ismpc.fmus.mpc.qp import make_backend
+from ismpc.fmus.mpc.timeline import FLIGHT, PHASE_NAMES, sample_plan
+from ismpc.fmus.mpc.vertical import VerticalModel, build_qp_z, ramp_rise_m, vertical_prediction
 
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jit import kernel
+from ismpc.fmus.mpc.jit import kernel
 
 _LAMBDA_FLIGHT = 1e-12  # below this lambda the interval is ballistic
 

@@ -3,7 +3,7 @@
 One do_step(t, delta) is one MPC tick at t (tick count round(t / delta)); the
 outputs are that tick's results, the CoM ones predicted for t + delta. Before
 the first tick the CoM outputs hold the measured CoM inputs. The communication
-step must equal the MPC sampling time delta_s. Variables: ismpc.fmus.fmi_mpc_io.
+step must equal the MPC sampling time delta_s. Variables: ismpc.fmus.fmi.mpc_io.
 No Python exception crosses FMI: a failing tick is logged and do_step returns
 False (pythonfmu reports fmi2Discard); an invalid parameter is logged with
 fmi2Error status at the initialisation, and every step then fails with that
@@ -14,18 +14,18 @@ from __future__ import annotations
 
 import traceback
 
-from ismpc.fmus.fmi_jit_cache import restore_source_stamps
+from ismpc.fmus.fmi.jit_cache import restore_source_stamps
 
 restore_source_stamps()   # before the MPC modules are imported: their compiled kernels stay valid
 
 from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
-from ismpc.fmus.fmi_mpc_io import (VARIABLES, initial_outputs, measured_com, mpc_params,
+from ismpc.fmus.fmi.mpc_io import (VARIABLES, initial_outputs, measured_com, mpc_params,
                                    output_values, predicted_com, swing_foot_xy)
-from ismpc.fmus.fmi_plan_codec import decode_plan
-from ismpc.fmus.fmi_resources import bind_resources
-from ismpc.fmus.fmi_variables import initial_values, register_variables
+from ismpc.fmus.fmi.plan_codec import decode_plan
+from ismpc.fmus.fmi.resources import bind_resources
+from ismpc.fmus.fmi.variables import initial_values, register_variables
 from ismpc.fmus.mpc.controller import IsMpc
 
 _PLAN_PREFIX = ("plan[", "plan_count")

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .jit import kernel
-from .params import MpcParams
-from .qp import INF
-from .timeline import SIDE_BOTH, SIDE_LEFT, Timeline
+from ismpc.fmus.mpc.jit import kernel
+from ismpc.fmus.mpc.params import MpcParams
+from ismpc.fmus.mpc.qp import INF
+from ismpc.fmus.mpc.timeline import SIDE_BOTH, SIDE_LEFT, Timeline
 
 _EPS_S = 1e-9
 

@@ -22,12 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dynamics import interval_matrices, stability_row, tail_weights
-from .footsteps import FootstepVars, footstep_terms
-from .jit import kernel
-from .params import MpcParams
-from .qp import INF, Problem, scaled_equalities
-from .timeline import Timeline
+from ismpc.fmus.mpc.dynamics import interval_matrices, stability_row, tail_weights
+from ismpc.fmus.mpc.footsteps import FootstepVars, footstep_terms
+from ismpc.fmus.mpc.jit import kernel
+from ismpc.fmus.mpc.params import MpcParams
+from ismpc.fmus.mpc.qp import INF, Problem, scaled_equalities
+from ismpc.fmus.mpc.timeline import Timeline
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
 class HorizontalProblem:

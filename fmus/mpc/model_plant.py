@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .controller import ComState, MpcOutput
+from ismpc.fmus.mpc.controller import ComState, MpcOutput
 
 FALL_DISTANCE_M = 1.0   # CoM this far (horizontally) from its support footstep: the point mass fell
 

@@ -5,7 +5,7 @@ from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from typing import Any
 
-from ..common.errors import ConfigError
+from ismpc.fmus.common.errors import ConfigError
 
 GRAVITY_MPS2 = 9.81
 

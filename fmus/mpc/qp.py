@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..common.errors import SolverError
+from ismpc.fmus.common.errors import SolverError
 
 INF = 1e20  # bound of an inactive inequality row
 # An equality row whose largest coefficient exceeds this is divided by it before ProxQP sees it:

@@ -14,8 +14,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..common.plan import Footstep, Plan
-from .jit import kernel
+from ismpc.fmus.common.plan import Footstep, Plan
+from ismpc.fmus.mpc.jit import kernel
 
 SINGLE, DOUBLE, FLIGHT = 0, 1, 2
 SIDE_LEFT, SIDE_RIGHT, SIDE_BOTH = 1, -1, 0

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .jit import kernel
-from .params import MpcParams
-from .qp import INF, Problem
-from .timeline import Timeline
+from ismpc.fmus.mpc.jit import kernel
+from ismpc.fmus.mpc.params import MpcParams
+from ismpc.fmus.mpc.qp import INF, Problem
+from ismpc.fmus.mpc.timeline import Timeline
 
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one

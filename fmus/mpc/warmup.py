@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from ..common.plan import Footstep, Plan, Region
-from .controller import ComState, IsMpc
-from .params import MpcParams
+from ismpc.fmus.common.plan import Footstep, Plan, Region
+from ismpc.fmus.mpc.controller import ComState, IsMpc
+from ismpc.fmus.mpc.params import MpcParams
 
 
 def _plan(yaw_per_step_rad: float, slope_rad: float) -> Plan:

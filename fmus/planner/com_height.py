@@ -12,8 +12,8 @@ from typing import Sequence
 
 from ismpc.fmus.common.plan import Footstep
 
-from .elevation import ElevationMap
-from .params import PlannerParams
+from ismpc.fmus.planner.elevation import ElevationMap
+from ismpc.fmus.planner.params import PlannerParams
 
 
 def overhang_caps_m(footsteps: Sequence[Footstep], elevation: ElevationMap,

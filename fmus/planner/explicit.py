@@ -24,10 +24,10 @@ from ismpc.fmus.common.errors import PlanError
 from ismpc.fmus.common.plan import Footstep, Mode, Plan
 from ismpc.fmus.common.terrain import Terrain
 
-from .com_height import com_heights_m
-from .elevation import ElevationMap
-from .params import PlannerParams
-from .stance import StartFeet, centre_of_foot_m, foot_footstep, foot_of_centre_m, other_side, stance_footstep
+from ismpc.fmus.planner.com_height import com_heights_m
+from ismpc.fmus.planner.elevation import ElevationMap
+from ismpc.fmus.planner.params import PlannerParams
+from ismpc.fmus.planner.stance import StartFeet, centre_of_foot_m, foot_footstep, foot_of_centre_m, other_side, stance_footstep
 
 
 @dataclass(frozen=True)

@@ -4,12 +4,12 @@ Velocity mode (footsteps parameter empty): at the start the robot stands at
 start_*; each do_step(t, h) replans from the footsteps on the ground at t (at
 their measured positions when use_measured_feet), after the
 planner_overhang_margin_steps footsteps walked before them, with the commands
-received so far (ismpc.fmus.fmi_planner_online), and outputs the plan window
+received so far (ismpc.fmus.planner.online), and outputs the plan window
 from the support at t covering [t, t + window_horizon_s + h]. Explicit mode:
 the listed footsteps are planned once, the support footsteps moved to the
 measured feet as they land, and windowed the same way. The window at the start
 time is output in initialisation mode already. Variables:
-ismpc.fmus.fmi_planner_io. No Python exception crosses FMI: a failing step is
+ismpc.fmus.fmi.planner_io. No Python exception crosses FMI: a failing step is
 logged and do_step returns False (fmi2Discard); an invalid parameter is logged
 with fmi2Error status at the initialisation, and every step then fails with
 that message.
@@ -21,12 +21,12 @@ import traceback
 from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
-from ismpc.fmus.fmi_planner_io import (VARIABLES, command, landed, output_values, planner_params,
+from ismpc.fmus.fmi.planner_io import (VARIABLES, command, landed, output_values, planner_params,
                                        start_feet)
-from ismpc.fmus.fmi_planner_online import OnlinePlanner, with_support_moved
-from ismpc.fmus.fmi_terrain_codec import footsteps_from_text, terrain_from_text
-from ismpc.fmus.fmi_resources import bind_resources
-from ismpc.fmus.fmi_variables import initial_values, register_variables
+from ismpc.fmus.planner.online import OnlinePlanner, with_support_moved
+from ismpc.fmus.fmi.terrain_codec import footsteps_from_text, terrain_from_text
+from ismpc.fmus.fmi.resources import bind_resources
+from ismpc.fmus.fmi.variables import initial_values, register_variables
 from ismpc.fmus.planner import VelocityPlanner, explicit_plan, window
 
 

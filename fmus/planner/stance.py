@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 from ismpc.fmus.common.plan import Footstep, Side
 
-from .elevation import ElevationMap
-from .params import PlannerParams
+from ismpc.fmus.planner.elevation import ElevationMap
+from ismpc.fmus.planner.params import PlannerParams
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 from ismpc.fmus.common.plan import Mode
 
-from .params import PlannerParams
+from ismpc.fmus.planner.params import PlannerParams
 
 
 @dataclass(frozen=True)

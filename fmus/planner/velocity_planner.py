@@ -30,13 +30,13 @@ from ismpc.fmus.common.errors import PlanError
 from ismpc.fmus.common.plan import Footstep, Plan
 from ismpc.fmus.common.terrain import Terrain
 
-from .com_height import com_heights_m
-from .commands import CommandSchedule, VelocityCommand
-from .elevation import ElevationMap
-from .params import PlannerParams
-from .stance import (StartFeet, centre_of_foot_m, foot_footstep, foot_of_centre_m, other_side,
+from ismpc.fmus.planner.com_height import com_heights_m
+from ismpc.fmus.planner.commands import CommandSchedule, VelocityCommand
+from ismpc.fmus.planner.elevation import ElevationMap
+from ismpc.fmus.planner.params import PlannerParams
+from ismpc.fmus.planner.stance import (StartFeet, centre_of_foot_m, foot_footstep, foot_of_centre_m, other_side,
                      stance_footstep)
-from .step_timing import step_timing
+from ismpc.fmus.planner.step_timing import step_timing
 
 _MAX_FOOTSTEPS = 10_000
 _EPS_S = 1e-9

@@ -5,8 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .robot import RobotBody
-from .world import World
+from ismpc.orchestrator.plant.robot import RobotBody
+from ismpc.orchestrator.plant.world import World
 
 CONTACT_FORCE_MIN_N = 1e-6     # a foot is in contact when its normal forces sum above this
 

@@ -17,13 +17,13 @@ import numpy as np
 import pybullet
 from pybullet_utils import bullet_client
 
-from ...fmus.common.errors import ConfigError
-from ...fmus.common.terrain import Terrain
-from ...fmus.mpc.params import GRAVITY_MPS2
-from ...robots import RobotSpec
-from .measurement import CONTACT_FORCE_MIN_N, Measurement, events_only, frozen, summarize_contacts
-from .robot import RobotBody, base_pose, load_body, place_at_base_pose, place_standing, whole_body_com
-from .world import World, build_world, ground_height_m
+from ismpc.fmus.common.errors import ConfigError
+from ismpc.fmus.common.terrain import Terrain
+from ismpc.fmus.mpc.params import GRAVITY_MPS2
+from ismpc.robots import RobotSpec
+from ismpc.orchestrator.plant.measurement import CONTACT_FORCE_MIN_N, Measurement, events_only, frozen, summarize_contacts
+from ismpc.orchestrator.plant.robot import RobotBody, base_pose, load_body, place_at_base_pose, place_standing, whole_body_com
+from ismpc.orchestrator.plant.world import World, build_world, ground_height_m
 
 DEFAULT_SOLVER_ITERATIONS = 20
 DEFAULT_POSITION_GAIN = 0.1      # PyBullet POSITION_CONTROL gains: stable standing at 20 iterations

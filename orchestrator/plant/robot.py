@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...fmus.common.errors import ConfigError
-from ...robots import RobotSpec
+from ismpc.fmus.common.errors import ConfigError
+from ismpc.robots import RobotSpec
 
 # Torsional friction coefficient of the soles (PyBullet spinningFriction, m: the friction torque
 # about the contact normal per newton of normal force). Without it a sole in contact resists

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ...fmus.common.terrain import Terrain
+from ismpc.fmus.common.terrain import Terrain
 
 RAMP_THICKNESS_M = 0.05   # thin, so a ramp box's ends stick out at most 0.05 sin(slope) below it
 FLOOR_DEPTH_M = 0.5       # patch boxes reach this far below the lowest surface

@@ -1,0 +1,250 @@
+"""Build the planner, MPC and kinematics FMUs (FMI 2.0 co-simulation, pythonfmu).
+
+build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu and kinematics.fmu.
+Each FMU carries the ismpc modules it needs under a unique top-level name
+(ismpc.fmus.fmi.bundle), so that several FMUs share one interpreter safely and
+the host needs no ismpc installation; its modelDescription.xml is completed by
+ismpc.fmus.fmi.model_description (units, variabilities, ModelStructure) and
+passes fmpy.validation.validate_fmu with no problem.
+"""
+from __future__ import annotations
+
+import importlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import zipfile
+from pathlib import Path
+
+from ismpc.fmus.common.errors import ConfigError
+from ismpc.fmus.fmi.bundle import Bundle, bundle_name, stage_bundle
+from ismpc.fmus.fmi.jit_cache import stamp_sources
+from ismpc.fmus.fmi.model_description import fix_fmu
+
+_COMMON = ("fmus/common", "fmus/fmi/variables.py", "fmus/fmi/plan_codec.py",
+           "fmus/fmi/resources.py")
+# kind -> (what the FMU carries, "module:attribute" of its variable table)
+FMUS: dict[str, tuple[Bundle, str]] = {
+    "planner": (Bundle("planner", "fmus/planner/fmu_adapter.py",
+                       _COMMON + ("fmus/planner", "fmus/fmi/planner_io.py",
+                                  "fmus/planner/online.py", "fmus/fmi/terrain_codec.py",
+                                  "robots")),
+                "ismpc.fmus.fmi.planner_io:VARIABLES"),
+    "mpc": (Bundle("mpc", "fmus/mpc/fmu_adapter.py",
+                   _COMMON + ("fmus/mpc", "fmus/fmi/mpc_io.py", "fmus/fmi/jit_cache.py", "robots")),
+            "ismpc.fmus.fmi.mpc_io:VARIABLES"),
+    "kinematics": (Bundle("kinematics", "fmus/kinematics/fmu_adapter.py",
+                          _COMMON + ("fmus/kinematics", "fmus/fmi/kinematics_io.py",
+                                     "fmus/fmi/terrain_codec.py", "robots")),
+                   "ismpc.fmus.fmi.kinematics_io:VARIABLES"),
+}
+# third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
+RUNTIME_PACKAGES = {
+    "planner": ("numpy", "yaml"),
+    "mpc": ("numpy", "scipy", "numba", "qpsolvers", "proxsuite", "yaml"),
+    "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
+}
+
+
+def variable_table(kind: str):
+    module, attr = FMUS[kind][1].split(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+# kind -> the module whose compile_kernels() compiles the FMU's numba kernels at build time
+COMPILED = {"mpc": "fmus.mpc.warmup"}
+
+
+def _compile_kernels(staging: Path, package: str, module: str) -> None:
+    """Compile the staged copy's kernels into its __pycache__ folders (in a separate process,
+    which imports the staged copy under its FMU name), after fixing its sources' times."""
+    stamp_sources(staging / package)
+    code = (f"import sys; sys.path.insert(0, {str(staging)!r}); "
+            f"from {package}.{module} import compile_kernels; compile_kernels()")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise ConfigError(f"compiling the kernels of the FMU package {package} failed:\n"
+                          f"{done.stderr[-2000:]}")
+
+
+def _add_kernel_cache(fmu: Path, pkg: Path) -> None:
+    """Put the compiled kernels (numba's .nbi / .nbc files) into the FMU's resources beside
+    their sources (the FMU builder leaves __pycache__ folders out)."""
+    with zipfile.ZipFile(fmu, "a") as z:
+        for f in sorted(pkg.rglob("__pycache__/*.nb[ic]")):
+            z.write(f, arcname=str(Path("resources") / pkg.name / f.relative_to(pkg)))
+
+
+def fmu_cache_dir() -> Path:
+    """Where built FMUs are kept for reuse: $ISMPC_CACHE_DIR/fmus, else the user's cache
+    folder ($XDG_CACHE_HOME or ~/.cache)/ismpc/fmus."""
+    root = os.environ.get("ISMPC_CACHE_DIR")
+    if root:
+        return Path(root) / "fmus"
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "ismpc" / "fmus"
+
+
+def _cache_key(kind: str) -> str:
+    """The FMU's bundle name (a hash of its sources) and what its compiled kernels depend on."""
+    import numba
+
+    return f"{bundle_name(FMUS[kind][0])}-py{sys.version_info[0]}{sys.version_info[1]}-numba{numba.__version__}"
+
+
+def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
+    """Build out_dir/<kind>.fmu and return its path. cache: reuse the FMU built from the same
+    sources before (fmu_cache_dir(); building the MPC FMU compiles its kernels, half a minute),
+    and keep a new one there."""
+    if kind not in FMUS:
+        raise ConfigError(f"unknown FMU {kind!r}; valid: {', '.join(FMUS)}")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if not cache:
+        return _build(kind, out_dir)
+    kept = fmu_cache_dir() / _cache_key(kind) / f"{kind}.fmu"
+    if not (kept.is_file() and _complete(kept)):
+        try:
+            kept.parent.mkdir(parents=True, exist_ok=True)
+        except OSError:      # no writable cache folder: build in place
+            return _build(kind, out_dir)
+        with tempfile.TemporaryDirectory(prefix=f".{kind}_", dir=kept.parent.parent) as tmp:
+            os.replace(_build(kind, Path(tmp)), kept)   # atomic: parallel builds keep one
+    dest = out_dir / f"{kind}.fmu"
+    shutil.copyfile(kept, dest)
+    return dest
+
+
+def _complete(fmu: Path) -> bool:
+    """Whether fmu holds a model description, a Linux binary and pythonfmu's own modules."""
+    try:
+        with zipfile.ZipFile(fmu) as z:
+            names = set(z.namelist())
+    except (OSError, zipfile.BadZipFile):
+        return False
+    return ("modelDescription.xml" in names and "resources/pythonfmu/fmi2slave.py" in names
+            and any(n.startswith("binaries/linux64/") and n.endswith(".so") for n in names))
+
+
+def _fmu_builder():
+    """pythonfmu's FmuBuilder, taking its binaries and modules from the installed package. A
+    process that has loaded a pythonfmu FMU imports pythonfmu from that FMU's resources, whose
+    copy has no binaries (and is deleted with the unpacked FMU): built from there an FMU would
+    lack them."""
+    from importlib import metadata
+
+    import pythonfmu.builder as builder
+
+    if not (Path(builder.HERE) / "resources" / "binaries").is_dir():
+        builder.HERE = Path(metadata.distribution("pythonfmu").locate_file("pythonfmu"))
+    return builder.FmuBuilder
+
+
+def _build(kind: str, out_dir: Path) -> Path:
+    FmuBuilder = _fmu_builder()
+    bundle, _ = FMUS[kind]
+    name = bundle_name(bundle)
+    with tempfile.TemporaryDirectory(prefix=f"ismpc_fmu_{kind}_") as tmp:
+        staging = Path(tmp)
+        pkg, slave = stage_bundle(bundle, staging)
+        if kind in COMPILED:
+            _compile_kernels(staging, name, COMPILED[kind])
+        try:
+            fmu = Path(FmuBuilder.build_FMU(
+                slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg],
+                # the MPC and the kinematics step by their sampling time only
+                canHandleVariableCommunicationStepSize=kind == "planner"))
+            if kind in COMPILED:
+                _add_kernel_cache(fmu, staging / name)
+        finally:
+            # the builder imported the staged copy: forget it, the FMU brings its own
+            while str(staging) in sys.path:
+                sys.path.remove(str(staging))
+            for mod in [m for m in sys.modules if m == name or m.startswith(name + ".")
+                        or m == slave.stem]:
+                del sys.modules[mod]
+    fix_fmu(fmu, variable_table(kind))
+    if not _complete(fmu):
+        raise ConfigError(f"the built {fmu} lacks its binary or pythonfmu's modules: is pythonfmu "
+                          f"installed with its resources?")
+    return fmu
+
+
+def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics"),
+               cache: bool = True) -> list[Path]:
+    """Build the FMUs into out_dir (planner.fmu, mpc.fmu, kinematics.fmu); returns their paths."""
+    return [build_fmu(kind, out_dir, cache) for kind in kinds]
+
+
+def _group_name(name: str) -> str:
+    return re.sub(r"\[\d+\]", "[i]", name)
+
+
+def fmu_variables_markdown(fmu_path: Path) -> str:
+    """A markdown table of the FMU's variables: name, causality, type, unit, description.
+
+    Indexed variables whose descriptions are equal collapse into one row, e.g.
+    plan[0..7].x_m; where descriptions differ (joint names) each keeps its row.
+    """
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu_path))
+    groups: dict[tuple[str, str], list] = {}
+    for v in md.modelVariables:
+        groups.setdefault((_group_name(v.name), v.causality), []).append(v)
+    lines = [f"**{Path(fmu_path).name}** ({md.modelName}): {md.description or ''}", "",
+             "| name | causality | type | unit | description |", "|---|---|---|---|---|"]
+    for (gname, _), members in groups.items():
+        same = len({m.description for m in members}) == 1
+        rows = [members] if same else [[m] for m in members]
+        for row in rows:
+            v = row[0]
+            if len(row) > 1:
+                idx = [int(i) for m in row for i in re.findall(r"\[(\d+)\]", m.name)[:1]]
+                name = gname.replace("[i]", f"[{min(idx)}..{max(idx)}]", 1)
+            else:
+                name = v.name
+            desc = (v.description or "").replace("|", "\\|")
+            lines.append(f"| `{name}` | {v.causality} | {v.type} | {v.unit or ''} | {desc} |")
+    return "\n".join(lines) + "\n"
+
+
+def host_requirements_markdown() -> str:
+    """What a host that is not a Python process needs to load these FMUs (markdown)."""
+    version = sysconfig.get_python_version()
+    libdir = sysconfig.get_config_var("LIBDIR")
+    lib = sysconfig.get_config_var("LDLIBRARY")
+    site = sysconfig.get_paths()["purelib"]
+    packages = sorted({p for ps in RUNTIME_PACKAGES.values() for p in ps})
+    return (
+        "The FMUs are pythonfmu FMUs: their binary (`binaries/linux64/<model>.so`) embeds a "
+        f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
+        "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "
+        f"provide a CPython {version} built as a shared library:\n\n"
+        f"- `LD_PRELOAD={libdir}/{lib}`: the libpython the FMU resolves its `Py*` symbols "
+        "against (without it `dlopen` fails: `undefined symbol: _Py_NoneStruct`);\n"
+        f"- `PYTHONHOME={sys.base_prefix}`: the prefix of that Python, for its standard library;\n"
+        f"- `PYTHONPATH={site}`: the site-packages holding {', '.join(packages)} "
+        "(per FMU: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in RUNTIME_PACKAGES.items())
+        + "); in a virtual environment, its site-packages.\n\n"
+        "A Python whose libpython sits in `<prefix>/lib` finds its prefix and default "
+        "site-packages without the last two (seen here), but a venv's packages are only found "
+        "through PYTHONPATH. The ismpc package itself is not needed: each FMU carries its own "
+        "copy of the modules it uses under a unique name (`resources/ismpc_<kind>_<hash>/`), and "
+        "pythonfmu's own module (`resources/pythonfmu/`).\n\n"
+        "One interpreter serves every FMU of the process, so all FMUs of a process use the same "
+        "Python and the same site-packages. Only `linux64` has been tested (pythonfmu also ships "
+        "a `win64` binary). pythonfmu finalises that interpreter when its library unloads, at "
+        "process exit, and native extensions then crash in their exit handlers (seen: proxsuite "
+        "SIGSEGV, numpy's gfortran runtime SIGABRT) after every FMI call has returned: a C host "
+        "should end with `_exit()` once the instances are freed.\n\n"
+        "No Python exception crosses FMI (pythonfmu 0.7 turns one into `fmi2Fatal` and then "
+        "crashes in `fmi2FreeInstance`): a failed step returns `fmi2Discard` (pythonfmu's status "
+        "for `do_step` returning false) after a `logStatusError` message saying what failed; an "
+        "invalid parameter (an unknown robot, bad terrain text) is logged with `fmi2Error` status "
+        "during `fmi2ExitInitializationMode` (which pythonfmu lets return `fmi2OK`), and every "
+        "`fmi2DoStep` then returns `fmi2Discard` with the same message.\n"
+    )

@@ -1,0 +1,168 @@
+"""The two plants behind one small interface: the point-mass VH-IP model and PyBullet.
+
+A plant takes the chain's outputs for one communication step and reports a PlantState.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ismpc.fmus.kinematics.attitude import base_pitch_rad
+from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
+from ismpc.fmus.kinematics.stabiliser import SupportFeedback
+from ismpc.fmus.mpc import MpcOutput, VhipPlant
+from ismpc.fmus.mpc.model_plant import FALL_DISTANCE_M
+from ismpc.orchestrator.config import RunConfig
+
+
+@dataclass(frozen=True)
+class PlantState:
+    t_s: float
+    com_position_m: np.ndarray
+    com_velocity_mps: np.ndarray
+    fallen: bool = False
+    fall_reason: str = ""
+    overhang_contact: bool = False
+    left_force_N: float = float("nan")
+    right_force_N: float = float("nan")
+    zmp_m: np.ndarray | None = None
+    base_position_m: np.ndarray | None = None
+    base_orientation_quat_xyzw: np.ndarray | None = None
+    joint_positions_rad: dict | None = None
+    sole_contact: bool | None = None   # a sole touched the ground during the last step; None: not measured
+
+
+class ModelPlant:
+    """The MPC's own point-mass model; pushes are velocity impulses. A CoM more than 1 m away
+    from its support footstep counts as a fall."""
+
+    kind = "model"
+
+    def __init__(self, cfg: RunConfig, plan) -> None:
+        f0 = plan.footsteps[0]
+        self.cfg = cfg
+        self.vhip = VhipPlant(np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]), np.zeros(3),
+                              cfg.mpc.mass_kg)
+        self.t_s = 0.0
+        self._fall = ""
+        self.joint_targets = None
+
+    def state(self) -> PlantState:
+        return PlantState(self.t_s, self.vhip.position_m.copy(), self.vhip.velocity_mps.copy(),
+                          bool(self._fall), self._fall)
+
+    def push(self, force_N, duration_s: float) -> None:
+        self.vhip.push(np.asarray(force_N, float), duration_s)
+
+    def step(self, out: MpcOutput, chain) -> None:
+        self.vhip.apply(out)
+        self.t_s = round(self.t_s + self.cfg.mpc.delta_s, 9)
+        if not self._fall and self.vhip.fell(out):
+            self._fall = (f"CoM more than {FALL_DISTANCE_M:g} m from the support footstep at "
+                          f"t = {self.t_s:.3f} s")
+
+    def close(self) -> None:
+        pass
+
+
+def adapted_next_footstep(out: MpcOutput, plan) -> tuple[float, ...] | None:
+    """The MPC's adapted next footstep (x, y, z, yaw, and the plan's slope), for the kinematic
+    controller; None when the MPC's output does not hold it."""
+    rows = {int(i): r for i, r in zip(out.footstep_indices, out.footsteps_m)}
+    j = out.next_footstep_index
+    if j not in rows or j >= len(plan.footsteps):
+        return None
+    r = rows[j]
+    return (r[0], r[1], r[2], r[3], plan.footsteps[j].slope_rad)
+
+
+def initial_feet(plan, foot_distance_m: float) -> dict:
+    """Sole poses of the robot standing on the plan's first footstep (a stance, side "both", at
+    the feet midpoint); a plan starting with a single footstep puts the other foot beside it."""
+    from ismpc.fmus.kinematics.swing import FootPose
+    from ismpc.fmus.planner.stance import foot_of_centre_m
+
+    f0 = plan.footsteps[0]
+    if f0.side == "both":
+        centre = (f0.x_m, f0.y_m)
+    else:
+        off = 0.5 * foot_distance_m * (1.0 if f0.side == "left" else -1.0)
+        centre = (f0.x_m + off * np.sin(f0.yaw_rad), f0.y_m - off * np.cos(f0.yaw_rad))
+    return {side: FootPose(*foot_of_centre_m(centre[0], centre[1], f0.yaw_rad, side, foot_distance_m),
+                           f0.z_m, f0.yaw_rad, f0.slope_rad) for side in ("left", "right")}
+
+
+class PybulletPhysicsPlant:
+    """PyBullet HRP-4 / OP3 with the kinematic controller turning the MPC's CoM and footsteps
+    into joint position targets."""
+
+    kind = "pybullet"
+
+    def __init__(self, cfg: RunConfig, plan) -> None:
+        from ismpc.orchestrator.plant.plant import PybulletPlant
+
+        self.cfg = cfg
+        robot = cfg.robot
+        self.kin = KinematicController.from_robot(robot, cfg.swing_height_m, cfg.mpc.delta_s,
+                                                  terrain=cfg.scenario.terrain,
+                                                  flight_attitude_gain=cfg.plant.flight_attitude_gain)
+        f0 = plan.footsteps[0]
+        poses = initial_feet(plan, cfg.planner.foot_distance_m)
+        start = self.kin.reset(left_sole=poses["left"], right_sole=poses["right"],
+                               com_position_m=np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m]))
+        posture = dict(start.joint_positions_rad)
+        spec = replace(robot, initial_posture_rad=posture)
+        base = start.q[:7]     # the IK's base pose: its soles lie exactly on the ground
+        p = cfg.plant
+        self.sim = PybulletPlant(spec, cfg.scenario.terrain, physics_rate_hz=p.physics_rate_hz,
+                                 gui=p.gui, friction=p.friction, solver_iterations=p.solver_iterations,
+                                 start_x_m=f0.x_m, start_y_m=f0.y_m, start_yaw_rad=f0.yaw_rad,
+                                 start_base_pose=(base[:3], base[3:]))
+        self.joint_targets = posture
+        self.kin_out = start
+        self._last = self.sim.measure()
+        self.t_s = 0.0
+
+    def state(self) -> PlantState:
+        m = self._last
+        return PlantState(m.t_s, np.array(m.com_position_m), np.array(m.com_velocity_mps), m.fallen,
+                          m.fall_reason, m.overhang_contact, m.left_force_N, m.right_force_N,
+                          np.array(m.zmp_m), np.array(m.base_position_m),
+                          np.array(m.base_orientation_quat_xyzw), dict(m.joint_positions_rad), m.sole_contact)
+
+    def push(self, force_N, duration_s: float) -> None:
+        self.sim.apply_push(np.asarray(force_N, float), duration_s)
+
+    def step(self, out: MpcOutput, chain) -> None:
+        t_next = round(out.t_s + self.cfg.mpc.delta_s, 9)
+        if "kinematics" in getattr(chain, "fmus", {}):   # co-simulation: kinematics.fmu gives the targets
+            self.kin_out = None
+            self.joint_targets = chain.joint_targets(out.t_s, out, self._feedback(out))
+        else:
+            side = out.support_side if out.support_side in ("left", "right", "both") else "both"
+            self.kin_out = self.kin.step(t_next, out.com_position_m, out.com_velocity_mps, chain.plan,
+                                         adapted_next_footstep(out, chain.plan),
+                                         PhaseInfo(out.phase, side, out.phase_time_left_s),
+                                         self._feedback(out))
+            self.joint_targets = self.kin_out.joint_positions_rad
+        self.sim.step(self.cfg.mpc.delta_s, self.joint_targets)
+        self._last = self.sim.measure()
+        self.t_s = t_next
+
+    def _feedback(self, out: MpcOutput) -> SupportFeedback:
+        """The measurement at out.t_s beside the MPC's CoM and ZMP at that instant (its output
+        CoM is the prediction one period later)."""
+        m, delta = self._last, self.cfg.mpc.delta_s
+        return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
+                               out.com_position_m - delta * out.com_velocity_mps,
+                               (m.left_sole_yaw_rad, m.right_sole_yaw_rad),
+                               (m.left_sole_position_m[:2], m.right_sole_position_m[:2]),
+                               base_pitch_rad(m.base_orientation_quat_xyzw))
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+def make_plant(kind: str, cfg: RunConfig, plan):
+    return {"model": ModelPlant, "pybullet": PybulletPhysicsPlant}[kind](cfg, plan)

@@ -1,0 +1,54 @@
+"""The CoM state the MPC starts each tick from, on a plant that measures it.
+
+The MPC integrates its own VH-IP model (its prediction of the tick before) and is pulled toward
+the measurement by the plant's com_filter_gain (0 by default: open loop). In a flight the
+measurement is clean: no sole touches the ground, so the CoM is ballistic whatever the joints
+do, and its height and vertical velocity decide when the robot lands. flight_com_z_gain pulls
+the MPC's vertical state (z, vz) toward the measured one on such ticks, so that the MPC plans
+the next stance, and the kinematic controller places the landing foot, from the flight the
+robot really takes. A tick with a sole contact (an early touchdown, a scuff) is not ballistic
+and is left out.
+
+On the single support of a running step (a flight follows it) running_stance_vz_gain pulls the
+MPC's vertical velocity alone toward the measured one: the MPC then plans the rest of the
+stance and the take-off from the vertical velocity the robot really has. Positions are left
+to the MPC there (the joint servos sag under load, a constant offset the MPC would chase).
+
+flight_com_vx_gain and flight_com_vy_gain pull the MPC's horizontal velocity toward the measured
+one on the same clean flight ticks: no force but gravity acts on the robot then, so its horizontal velocity
+is constant and measured exactly, and an external push that changed it (one that comes in a
+flight, which no stance leg absorbs) reaches the MPC, which can then adapt the next footsteps.
+Horizontal positions stay the MPC's: the IK's world follows the stance feet (the heading
+correction), not the world frame.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ismpc.fmus.mpc import ComState
+from ismpc.orchestrator.config import PlantConfig
+
+
+def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: PlantConfig,
+                  in_flight: bool, running_stance: bool = False) -> ComState:
+    """MPC state at the tick from its prediction (position m, velocity m/s) and the plant's
+    measurement (com_position_m, com_velocity_mps, sole_contact); in_flight: the MPC's phase of
+    the tick before was a flight; running_stance: it was the single support of a running step."""
+    p_pred, v_pred = (np.asarray(a, dtype=float) for a in predicted)
+    p_meas, v_meas = np.asarray(measured.com_position_m, float), np.asarray(measured.com_velocity_mps, float)
+    g = np.full(3, plant.com_filter_gain)
+    gv = g.copy()
+    clean_flight = in_flight and not measured.sole_contact
+    if clean_flight:
+        gv[:2] = np.maximum(gv[:2], (plant.flight_com_vx_gain, plant.flight_com_vy_gain))
+    if clean_flight and plant.flight_com_z_gain > 0.0:
+        g[2] = gv[2] = max(g[2], plant.flight_com_z_gain)
+    elif running_stance and plant.running_stance_vz_gain > 0.0:
+        gv[2] = max(gv[2], plant.running_stance_vz_gain)
+    return ComState(p_pred + g * (p_meas - p_pred), v_pred + gv * (v_meas - v_pred))
+
+
+def is_running_stance(out, plan) -> bool:
+    """out (an MpcOutput) is a single support on a footstep of plan left by a flight."""
+    i = int(out.next_footstep_index) - 1
+    return out.phase == "single" and 0 <= i < len(plan.footsteps) and plan.footsteps[i].mode == "run"
