@@ -1,4 +1,4 @@
-"""An HRP-4-class humanoid (24 actuated joints, 38.06 kg) from the figures of robots/FACTS.md.
+"""An HRP-4-class humanoid (24 actuated joints, 38.06 kg) from the figures of robots/README.md.
 
 Frames: x forward, y left, z up; every joint frame is parallel to the waist
 frame in the zero posture. Axes: yaw joints about +z, roll about +x, pitch
@@ -12,7 +12,7 @@ sole 0.093 (sole 0.792 below the waist with straight legs), neck joint 1.423
 above the sole, overall height 1.51. Mass breakdown (kg): waist 6.93, chest
 7.91, each leg 7.44, each arm with hand 3.85, neck and head 0.64. The split of
 a leg or an arm among its links, the arm lengths, the sole centre 0.012 m ahead
-of the ankle and the efforts not listed in FACTS.md are assumptions of this model.
+of the ankle and the efforts not listed in robots/README.md are assumptions of this model.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""A ROBOTIS OP3-class humanoid (20 actuated joints, 3.147 kg) from the figures of robots/FACTS.md.
+"""A ROBOTIS OP3-class humanoid (20 actuated joints, 3.147 kg) from the figures of robots/README.md.
 
 Same axis convention as the HRP-4 model: yaw about +z, roll about +x, pitch
 about +y; hip pitch -a, knee 2a, ankle pitch -a is a bent-knee stance with

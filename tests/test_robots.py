@@ -1,4 +1,4 @@
-"""The project's URDFs: Pinocchio and PyBullet agree on them, and they match robots/FACTS.md."""
+"""The project's URDFs: Pinocchio and PyBullet agree on them, and they match robots/README.md."""
 from __future__ import annotations
 
 import math

@@ -213,25 +213,31 @@ def fmu_variables_markdown(fmu_path: Path) -> str:
 
 
 def host_requirements_markdown() -> str:
-    """What a host that is not a Python process needs to load these FMUs (markdown)."""
+    """What a host that is not a Python process needs to load these FMUs (markdown).
+
+    Names no path of the machine that builds: the paths are the commands that print them.
+    """
     version = sysconfig.get_python_version()
-    libdir = sysconfig.get_config_var("LIBDIR")
-    lib = sysconfig.get_config_var("LDLIBRARY")
-    site = sysconfig.get_paths()["purelib"]
+    py = f"python{version}"
     packages = sorted({p for ps in RUNTIME_PACKAGES.values() for p in ps})
     return (
         "The FMUs are pythonfmu FMUs: their binary (`binaries/linux64/<model>.so`) embeds a "
         f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
         "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "
-        f"provide a CPython {version} built as a shared library:\n\n"
-        f"- `LD_PRELOAD={libdir}/{lib}`: the libpython the FMU resolves its `Py*` symbols "
+        f"provide a CPython {version} built as a shared library, through these environment "
+        "variables (in shell syntax, each value printed by that Python; in a virtual environment, "
+        f"use the environment's `python` instead of `{py}`):\n\n"
+        f"- `LD_PRELOAD=$({py} -c \"import sysconfig; print(sysconfig.get_config_var('LIBDIR'))\")"
+        f"/libpython{version}.so`: the libpython the FMU resolves its `Py*` symbols "
         "against (without it `dlopen` fails: `undefined symbol: _Py_NoneStruct`);\n"
-        f"- `PYTHONHOME={sys.base_prefix}`: the prefix of that Python, for its standard library;\n"
-        f"- `PYTHONPATH={site}`: the site-packages holding {', '.join(packages)} "
+        f"- `PYTHONHOME=$({py} -c \"import sys; print(sys.base_prefix)\")`: the prefix of that "
+        "Python, for its standard library;\n"
+        f"- `PYTHONPATH=$({py} -c \"import sysconfig; print(sysconfig.get_paths()['purelib'])\")`: "
+        f"the site-packages holding {', '.join(packages)} "
         "(per FMU: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in RUNTIME_PACKAGES.items())
-        + "); in a virtual environment, its site-packages.\n\n"
+        + f"); with a virtual environment's `python`, `<venv>/lib/python{version}/site-packages`.\n\n"
         "A Python whose libpython sits in `<prefix>/lib` finds its prefix and default "
-        "site-packages without the last two (seen here), but a venv's packages are only found "
+        "site-packages without the last two (as tested), but a venv's packages are only found "
         "through PYTHONPATH. The ismpc package itself is not needed: each FMU carries its own "
         "copy of the modules it uses under a unique name (`resources/ismpc_<kind>_<hash>/`), and "
         "pythonfmu's own module (`resources/pythonfmu/`).\n\n"

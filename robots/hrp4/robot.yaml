@@ -1,4 +1,4 @@
-# HRP-4-class humanoid: the project's own model (robots/hrp4_model.py, FACTS.md figures).
+# HRP-4-class humanoid: the project's own model (robots/hrp4_model.py, figures in robots/README.md).
 # Lengths in m, angles of initial_posture_deg in degrees (converted to rad by load_robot).
 name: hrp4
 urdf: hrp4.urdf

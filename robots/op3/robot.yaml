@@ -1,4 +1,4 @@
-# ROBOTIS OP3-class humanoid: the project's own model (robots/op3_model.py, FACTS.md figures).
+# ROBOTIS OP3-class humanoid: the project's own model (robots/op3_model.py, figures in robots/README.md).
 # Lengths in m, angles of initial_posture_deg in degrees (converted to rad by load_robot).
 name: op3
 urdf: op3.urdf
