@@ -13,7 +13,9 @@ COMMANDS = {
     "bench": "bench",
     "build-fmus": "build_fmus",
     "plot": "plot",
+    "video": "video",
     "sweep-speed": "sweep_speed",
+    "robustness": "robustness",
 }
 
 

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
+
+from ismpc.orchestrator.executors import EXECUTOR_HELP, ExecutorError, executor_argument
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -19,10 +22,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="override a scenario key after reading each file (value read as YAML)")
     parser.add_argument("--out", default="runs", help="folder of the run outputs (default: runs)")
     parser.add_argument("--jobs", type=int, default=1, help="scenarios run in parallel processes")
+    parser.add_argument("--executor", type=executor_argument, default="local", help=EXECUTOR_HELP)
     parser.add_argument("--junit", metavar="FILE", help="write a JUnit XML report")
     parser.add_argument("--json", action="store_true", help="print the summaries as JSON")
     parser.add_argument("--gui", action="store_true", help="show the PyBullet window")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    parser.add_argument("--video", action="store_true",
+                        help="render each run's video.mp4 beside its plots (as `ismpc video` does)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -56,9 +62,12 @@ def run(args: argparse.Namespace) -> int:
               f"{args.out}/<name>; give them distinct `name:` keys", file=sys.stderr)
         return 2
     requests = [RunRequest(s, args.out, args.plant, True if args.gui else None, not args.no_plots,
-                           args.controllers) for s in scenarios]
+                           args.controllers, video=args.video) for s in scenarios]
     try:
-        summaries = run_batch(requests, args.jobs)
+        summaries = run_batch(requests, args.jobs, executor=args.executor)
+    except ExecutorError as exc:
+        print(f"ismpc run: {exc}; nothing simulated", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("ismpc run: interrupted; the runs so far left their logs and summaries", file=sys.stderr)
         return 1
@@ -68,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         print(format_table(summaries))
         for s in summaries:
             print(f"{s['name']}: outputs in {s['run_dir']}/ (summary.json, log.mcap"
-                  f"{', *.png' if s.get('plots') else ''})")
+                  f"{', *.png' if s.get('plots') else ''}{', ' + Path(s['video']).name if s.get('video') else ''})")
     if args.junit:
         write_junit(args.junit, summaries)
     return 0 if all(s["passed"] for s in summaries) else 1

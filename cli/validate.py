@@ -1,9 +1,10 @@
-"""`ismpc validate FILE...`: check scenario files; exit 0 when all are valid, 2 otherwise."""
+"""`ismpc validate FILE...`: check scenario files; exit 0 when all are valid (warnings about
+terrain the robot cannot take or commands beyond its speed range included), 2 otherwise."""
 from __future__ import annotations
 
 import argparse
 
-from ismpc.orchestrator.scenario.load import validate_file
+from ismpc.orchestrator.scenario.load import check_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -16,16 +17,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print every problem as FILE:LINE: key.path: message; 0 if none, 2 otherwise."""
+    """Print every problem and warning as FILE:LINE: key.path: message; 0 if no problem, 2
+    otherwise."""
     failed = 0
     for file in args.files:
-        problems = validate_file(file, args.overrides)
-        for problem in problems:
+        problems, warnings = check_file(file, args.overrides)
+        for problem in problems + warnings:
             print(problem)
         if problems:
             failed += 1
         elif not args.quiet:
-            print(f"{file}: valid")
+            print(f"{file}: valid" + (f" ({len(warnings)} warning(s))" if warnings else ""))
     if failed and not args.quiet:
         print(f"{failed} of {len(args.files)} file(s) invalid")
     return 2 if failed else 0

@@ -1,7 +1,7 @@
 """Resolved run configuration: robot defaults, then the scenario file, then `--set` overrides."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ismpc.fmus.common.errors import ConfigError
@@ -27,6 +27,17 @@ class PlantConfig:
     flight_com_vx_gain: float = 0.0  # in a flight no sole touches: the MPC's vx pulled to the measured by this gain
     flight_com_vy_gain: float = 0.0  # the same for vy
     flight_attitude_gain: float = 0.0  # in a flight: the kinematics' sole targets turned against the measured base pitch
+    mass_scale: float = 1.0          # every link's mass and inertia in PyBullet times this (the controllers keep the URDF's)
+    trunk_com_offset_m: float = 0.0  # the trunk's CoM moved along its x axis in PyBullet (m)
+    push_time_shift_s: float = 0.0   # added to every push's t_s (s)
+    sensor_noise: bool = False       # white noise on the sensors (plant/sensors.py NOISE_STD), seeded by the scenario's seed
+    sensor_delay_ticks: int = 0      # the sensor readings reach the estimator this many control periods late
+
+    def shifted_pushes(self, pushes) -> list:
+        """The scenario's pushes with push_time_shift_s added to their t_s (not before 0 s)."""
+        if self.push_time_shift_s == 0:
+            return list(pushes)
+        return [replace(p, t_s=max(0.0, p.t_s + self.push_time_shift_s)) for p in pushes]
 
 
 @dataclass(frozen=True)
@@ -50,6 +61,9 @@ def resolve(scenario: Scenario, gui: bool | None = None) -> RunConfig:
     planner_over["foot_length_m"] = robot.foot_length_m
     planner_over["foot_width_m"] = robot.foot_width_m
     planner_over.setdefault("time_quantum_s", mpc.delta_s)
+    # the planner stops before terrain the MPC's bounds exclude (fmus/planner/reach.py)
+    planner_over.setdefault("max_step_height_m", mpc.kin_max_step_height_m)
+    planner_over.setdefault("friction_coefficient", mpc.friction_coefficient)
     # the plan is extended at each touchdown: it must reach one step past the MPC's preview
     planner_over.setdefault("preview_horizon_s", mpc.preview_horizon_s + 1.5)
     planner = _PLANNER_DEFAULTS[scenario.robot]().with_overrides(planner_over)

@@ -6,6 +6,7 @@ or is interrupted (SIGINT/SIGTERM): the summary then says why.
 from __future__ import annotations
 
 import contextlib
+import math
 import signal
 import threading
 import time
@@ -20,10 +21,12 @@ from ismpc.fmus.mpc import ComState
 from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
 from ismpc.orchestrator.config import resolve
 from ismpc.orchestrator.scenario.criteria import RunRecord, evaluate_criteria, record_metrics
-from ismpc.orchestrator.plant.mpc_state import is_running_stance, mpc_com_state
+from ismpc.orchestrator.plant.mpc_state import controller_measurement, is_running_stance, mpc_com_state
+from ismpc.orchestrator.log.foxglove import FoxgloveMirror
 from ismpc.orchestrator.log.mcap_log import McapLog
-from ismpc.orchestrator.log.topics import footstep_payload
+from ismpc.orchestrator.log.topics import PHYSICS_TOPIC_SCHEMAS, footstep_payload, terrain_payload
 from ismpc.orchestrator.plant.adapters import make_plant
+from ismpc.orchestrator.plant.world import terrain_boxes
 from ismpc.orchestrator.quiet import native_stdout_to_stderr
 from ismpc.orchestrator.scenario.types import Scenario
 from ismpc.orchestrator.summary import build_summary, write_summary
@@ -92,6 +95,45 @@ def _plant_payload(ps) -> dict:
             "joint_positions_rad": ps.joint_positions_rad or {}}
 
 
+def _estimator_payload(est, ps) -> dict:
+    """The state estimate the controllers read, and its error against the ground truth ps of the
+    same tick (with a sensor delay, the estimate is of an earlier instant)."""
+    finite = lambda v: [float(x) for x in v] if np.all(np.isfinite(v)) else None
+    zmp_error = (np.asarray(est.zmp_m) - ps.zmp_m if ps.zmp_m is not None else np.full(3, np.nan))
+    return {"estimate_t_s": est.t_s, "com_position_m": est.com_position_m, "com_velocity_mps": est.com_velocity_mps,
+            "com_error_m": est.com_position_m - ps.com_position_m,
+            "com_velocity_error_mps": est.com_velocity_mps - ps.com_velocity_mps,
+            "com_error_norm_m": float(np.linalg.norm(est.com_position_m - ps.com_position_m)),
+            "kinematic_com_m": finite(est.kinematic_com_m), "zmp_m": finite(est.zmp_m),
+            "zmp_error_m": finite(zmp_error), "base_position_m": finite(est.base_position_m),
+            "base_error_m": finite(est.base_position_m - ps.base_position_m),
+            "left_contact": bool(est.left_contact), "right_contact": bool(est.right_contact),
+            "stance": list(est.stance)}
+
+
+def _foxglove_mirror(cfg, plant) -> FoxgloveMirror:
+    """The Foxglove 3D panel's channels of a run (log/foxglove.py); with the robot's URDF and link
+    transforms when the plant has links (PyBullet)."""
+    frames = getattr(plant, "link_frames", None)
+    urdf = Path(cfg.robot.urdf_path).read_text() if frames is not None else None
+    return FoxgloveMirror(urdf, frames, terrain_boxes(cfg.scenario.terrain),
+                          (cfg.robot.foot_length_m, cfg.robot.foot_width_m))
+
+
+def _note_terrain_stop(log, t_s: float, stop, seen: list[dict]) -> None:
+    """Log a terrain stop of the planner once (an event), and keep it for the summary."""
+    if stop is None:
+        return
+    # the same stop comes back at each replan, for either foot: one entry per kind and place
+    if any(s["kind"] == stop.kind and abs(s["x_m"] - stop.x_m) < 0.1 for s in seen):
+        return
+    entry = {"t_s": t_s, "kind": stop.kind, "x_m": stop.x_m, "y_m": stop.y_m,
+             "value": None if math.isnan(stop.value) else stop.value,
+             "limit": None if math.isnan(stop.limit) else stop.limit, "message": stop.message()}
+    seen.append(entry)
+    log.write("/events", t_s, {"kind": "terrain_stop", "detail": entry["message"], "data": entry})
+
+
 def make_chain(cfg, controllers: str, plant: str = "model"):
     """The controller chain: the cores in-process, or their FMUs through FMPy (with the
     kinematics FMU for the physics plant only)."""
@@ -118,6 +160,8 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
     wall0 = time.perf_counter()
     ts, coms, zrefs, vxs, overhang, phases, soles = [], [], [], [], [], [], []
     fell_at, fall_reason, status, reason = None, None, "completed", ""
+    terrain_stops: list[dict] = []
+    plant_metrics: dict = {}
     tick_ms: list[float] = []
     chain = None
     with McapLog(log_path) as log:
@@ -131,12 +175,16 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                     chain.close()
                     raise
             delta = cfg.mpc.delta_s
+            log.observe(_foxglove_mirror(cfg, the_plant))
+            if getattr(the_plant, "estimate", None) is not None:
+                log.register_topic("/estimator/state", PHYSICS_TOPIC_SCHEMAS["/estimator/state"])
             log.write("/run/info", 0.0, {"robot": scenario.robot, "name": scenario.name, "plant": plant,
                                          "foot_length_m": cfg.robot.foot_length_m,
                                          "foot_width_m": cfg.robot.foot_width_m,
-                                         "f_min_N": cfg.mpc.f_min_N, "delta_s": delta})
+                                         "f_min_N": cfg.mpc.f_min_N, "delta_s": delta,
+                                         "terrain": terrain_payload(cfg.scenario.terrain)})
             log.write("/planner/plan", 0.0, _plan_payload(chain, 0.0))
-            pushes = sorted(scenario.pushes, key=lambda p: p.t_s)
+            pushes = sorted(cfg.plant.shifted_pushes(scenario.pushes), key=lambda p: p.t_s)
             pred = None
             phase = None
             running_stance = False
@@ -159,10 +207,11 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                         if the_plant.kind == "model" or pred is None:
                             com = ComState(ps.com_position_m, ps.com_velocity_mps)
                         else:   # the MPC integrates its own model, pulled toward the measurement
-                            com = mpc_com_state(pred, ps, cfg.plant, phase == "flight",
-                                                running_stance)
+                            com = mpc_com_state(pred, controller_measurement(the_plant, ps), cfg.plant,
+                                                phase == "flight", running_stance)
                         t0 = time.perf_counter()
                         out, replanned = chain.tick(t, com)
+                        _note_terrain_stop(log, t, chain.terrain_stop, terrain_stops)
                         tick_ms.append((time.perf_counter() - t0) * 1e3)
                         log.write("/mpc/output", t, _mpc_payload(out, tick_ms[-1]))
                         if replanned:
@@ -177,6 +226,8 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                         running_stance = is_running_stance(out, chain.plan)
                         ps = the_plant.state()
                         log.write("/plant/state", the_plant.t_s, _plant_payload(ps))
+                        if getattr(the_plant, "estimate", None) is not None:
+                            log.write("/estimator/state", the_plant.t_s, _estimator_payload(the_plant.estimate, ps))
                         if the_plant.joint_targets is not None:
                             e = getattr(getattr(the_plant, "kin_out", None), "errors", None)
                             log.write("/kinematics/command", the_plant.t_s, {
@@ -198,6 +249,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                             status, reason = "fell", ps.fall_reason
                             break
             finally:
+                plant_metrics.update(getattr(the_plant, "metrics", dict)())
                 try:
                     the_plant.close()
                 finally:
@@ -216,6 +268,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                        None if None in soles else np.array(soles, bool).reshape(-1))
     results = evaluate_criteria(scenario.criteria, record) if len(ts) else {}
     metrics = record_metrics(record) if len(ts) else {"sim_time_s": 0.0}
+    metrics.update(plant_metrics)
     metrics.update({"wall_time_s": wall,
                     "real_time_factor": (metrics.get("sim_time_s") or 0.0) / wall if wall > 0 else None,
                     "mpc_tick_ms_median": float(np.median(tick_ms)) if tick_ms else None,
@@ -228,5 +281,9 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
     summary["reason"] = reason
     summary["plant"] = plant
     summary["controllers"] = controllers
+    summary["terrain_stops"] = terrain_stops
+    if terrain_stops and not reason:
+        reason = terrain_stops[0]["message"]
+        summary["reason"] = reason
     write_summary(run_dir, summary)
     return RunResult(summary, run_dir)

@@ -38,8 +38,30 @@ METRICS: dict[str, str] = {
     "flights_landed_early": "of the others, the flights whose only contact was the landing foot in "
                             "their last control period (less than one period before the planned "
                             "touchdown); null on the model plant",
+    "flights_airborne_fraction": "flights_airborne / flights; null on the model plant or without "
+                                 "flights",
     "fall_reason": "how the robot fell (which link touched the ground, or base too low); null "
                    "when it did not fall",
+    "peak_joint_speed_ratio": "max over joints and physics steps of |joint velocity| / its no-load "
+                              "speed (physics plant; null on the model plant)",
+    "peak_joint_speed_joint": "the joint that set peak_joint_speed_ratio",
+    "peak_joint_torque_ratio": "max of |joint torque| / its stall torque (physics plant)",
+    "peak_joint_torque_joint": "the joint that set peak_joint_torque_ratio",
+    "peak_joint_power_W": "max of a joint's driving power, torque x velocity when both have one "
+                          "sign, W (physics plant)",
+    "peak_joint_power_joint": "the joint that set peak_joint_power_W",
+    "zero_force_support_fraction": "of the physics steps x feet that the plan has on the ground, the "
+                                   "share without normal force (physics plant)",
+    "grf_tracking_rms_N": "RMS over the control periods of the normal ground force averaged over the "
+                          "period minus the MPC's f_z, N (physics plant)",
+    "estimator_com_error_rms_m": "RMS over the run of the distance between the estimated and the "
+                                 "true CoM, m (physics plant: the controllers read the estimate, "
+                                 "docs/sensors.md)",
+    "estimator_com_error_max_m": "the largest distance between the estimated and the true CoM, m",
+    "estimator_com_velocity_error_rms_mps": "RMS of the norm of the estimated minus the true CoM "
+                                            "velocity, m/s",
+    "estimator_com_velocity_error_max_mps": "the largest norm of the estimated minus the true CoM "
+                                            "velocity, m/s",
 }
 
 

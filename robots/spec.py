@@ -42,6 +42,8 @@ class RobotSpec:
     arm_swing: dict[str, Any] | None = None   # ismpc.fmus.kinematics.arm_swing.ArmSwing fields; None: none
     run_stabiliser: dict[str, float] | None = None   # ismpc.fmus.kinematics.stabiliser.RunStabiliser fields
     heading_time_constant_s: float | None = None     # ismpc.fmus.kinematics.heading filter; None: off
+    max_speed_mps: float | None = None    # top commanded forward speed measured; None: the walking limit
+    actuators: dict[str, Any] | None = None   # drive figures (orchestrator/plant/actuators.py); None: ideal
 
     def mpc_params(self):
         """The MPC parameters as an MpcParams (ConfigError if a field is unknown)."""
@@ -123,6 +125,8 @@ def load_robot(name: str) -> RobotSpec:
         arm_swing=_arm_swing(data, joint_names, where),
         run_stabiliser=_run_stabiliser(data),
         heading_time_constant_s=_positive_or_none(data, "heading_time_constant_s", where),
+        max_speed_mps=_positive_or_none(data, "max_speed_mps", where),
+        actuators=data.get("actuators"),
     )
 
 
@@ -132,7 +136,7 @@ def _positive_or_none(data: dict, key: str, where: str) -> float | None:
     if value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-        raise ConfigError(f"{where}: {key} must be a positive number (s), got {value!r}")
+        raise ConfigError(f"{where}: {key} must be a positive number, got {value!r}")
     return float(value)
 
 

@@ -141,6 +141,28 @@ def test_flights_and_airborne_flights_are_counted_per_flight_phase():
     assert flight_counts(RunRecord(t, com, 0.7 + 0 * t, np.nan * t)) == (None, None)
 
 
+def test_the_airborne_fraction_and_its_criterion():
+    stance, flight = ["single"] * 4, ["flight"] * 3
+    phase = np.array((stance + flight) * 4 + stance, dtype=object)
+    t = DT_S * np.arange(len(phase))
+    contact = phase != "flight"
+    contact[len(stance) + 1] = True                  # the first of the four flights touches down
+    com = np.column_stack([t, 0 * t, 0.7 + 0 * t])
+    rec = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=phase, sole_contact=contact)
+    assert record_metrics(rec)["flights_airborne_fraction"] == pytest.approx(3 / 4)
+    ok = evaluate_criteria(Criteria(min_airborne_fraction=0.75), rec)["min_airborne_fraction"]
+    short = evaluate_criteria(Criteria(min_airborne_fraction=0.8), rec)["min_airborne_fraction"]
+    assert (ok.passed, ok.value, short.passed) == (True, pytest.approx(0.75), False)
+    # the model plant has no contacts: nothing measured, the criterion does not fail the run
+    model = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=phase)
+    assert record_metrics(model)["flights_airborne_fraction"] is None
+    assert evaluate_criteria(Criteria(min_airborne_fraction=0.8), model)["min_airborne_fraction"].passed
+    # a walk plans no flight: the criterion cannot hold
+    walk_rec = RunRecord(t, com, 0.7 + 0 * t, np.nan * t, phase=np.array(["single"] * len(t), dtype=object),
+                         sole_contact=np.ones(len(t), bool))
+    assert not evaluate_criteria(Criteria(min_airborne_fraction=0.5), walk_rec)["min_airborne_fraction"].passed
+
+
 def test_record_shapes_are_checked():
     t = np.arange(5.0)
     with pytest.raises(IsmpcError, match=r"com_position_m has shape \(5, 2\), expected \(5, 3\)"):
@@ -162,8 +184,14 @@ def test_summary_shape_matches_scenarios_md(tmp_path):
         "metrics": {"sim_time_s": 10.0, "wall_time_s": 4.0, "real_time_factor": 2.5,
                     "progress_m": pytest.approx(7.2), "max_speed_mps": 0.72, "fell_at_s": None,
                     "mpc_tick_ms_median": 0.4, "qp_failures": 0, "flights": None, "flights_airborne": None,
-                    "flights_landed_early": None,
-                    "fall_reason": None},
+                    "flights_landed_early": None, "flights_airborne_fraction": None,
+                    "fall_reason": None, "peak_joint_speed_ratio": None, "peak_joint_speed_joint": None,
+                    "peak_joint_torque_ratio": None, "peak_joint_torque_joint": None,
+                    "peak_joint_power_W": None, "peak_joint_power_joint": None,
+                    "zero_force_support_fraction": None, "grf_tracking_rms_N": None,
+                    "estimator_com_error_rms_m": None, "estimator_com_error_max_m": None,
+                    "estimator_com_velocity_error_rms_mps": None,
+                    "estimator_com_velocity_error_max_mps": None},
     }
     assert list(summary["metrics"]) == list(METRICS)
     path = write_summary(tmp_path / "runs" / "stairs-walk-run", summary)

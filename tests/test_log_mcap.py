@@ -206,3 +206,211 @@ def test_signal_during_a_write_waits_for_the_write(tmp_path):
             log.write("/events", 0.25, {"kind": "push", "detail": "during write"})
             pytest.fail("the held-back KeyboardInterrupt was not raised")
     assert read_log(path)["/events"] == [(0.25, {"t_s": 0.25, "kind": "push", "detail": "during write"})]
+
+
+# -- Foxglove channels (orchestrator/log/foxglove.py) ------------------------------------------
+
+def _stairs():
+    from ismpc.fmus.common.terrain import Patch, Ramp, Terrain
+
+    return Terrain(patches=(Patch((-1.0, 0.6), (-1.0, 1.0), 0.0), Patch((0.6, 3.0), (-1.0, 1.0), 0.1)),
+                   ramps=(Ramp((3.0, 4.0), (-1.0, 1.0), 0.1, 5.0),))
+
+
+@pytest.fixture(scope="module")
+def foxglove_log(tmp_path_factory):
+    """The synthetic run observed by a FoxgloveMirror with the link frames of HRP-4 standing in
+    PyBullet (no controllers), a terrain of two patches and a ramp, and the URDF:
+    (path, the link frames, the terrain boxes, the URDF text)."""
+    from ismpc.orchestrator.log.foxglove import FoxgloveMirror
+    from ismpc.orchestrator.log.topics import terrain_payload
+    from ismpc.orchestrator.plant.plant import PybulletPlant
+    from ismpc.orchestrator.plant.world import terrain_boxes
+    from ismpc.robots import load_robot
+
+    spec, terrain = load_robot("hrp4"), _stairs()
+    urdf = spec.urdf_path.read_text()
+    plant = PybulletPlant(spec, terrain)
+    try:
+        frames = plant.link_frames()
+        boxes = terrain_boxes(terrain)
+        path = tmp_path_factory.mktemp("fox") / "log.mcap"
+        with McapLog(path) as log:
+            log.observe(FoxgloveMirror(urdf, plant.link_frames, boxes, (spec.foot_length_m, spec.foot_width_m)))
+            info = {**syn.run_info(), "terrain": terrain_payload(terrain)}
+            for topic, t_s, payload in syn.synthetic_messages(1.5, DELTA_S, info):
+                log.write(topic, t_s, payload)
+    finally:
+        plant.close()
+    return path, frames, boxes, urdf
+
+
+def _decoded(path, topic):
+    from mcap_protobuf.decoder import DecoderFactory
+
+    with open(path, "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        return [(m.log_time, d) for _, _, m, d in reader.iter_decoded_messages(topics=[topic])]
+
+
+def test_foxglove_log_passes_doctor_level_checks(foxglove_log):
+    from mcap_doctor import doctor
+
+    assert doctor(foxglove_log[0]) == []
+
+
+def test_foxglove_channels_carry_foxglove_s_published_schemas(foxglove_log):
+    import foxglove.messages as fm
+    from mcap_doctor import published_schema_matches
+
+    from ismpc.orchestrator.log.topics import FOXGLOVE_TOPICS
+
+    with open(foxglove_log[0], "rb") as stream:
+        summary = make_reader(stream).get_summary()
+    channels = {c.topic: c for c in summary.channels.values()}
+    for topic, name in FOXGLOVE_TOPICS.items():
+        channel, schema = channels[topic], summary.schemas[channels[topic].schema_id]
+        assert (channel.message_encoding, schema.encoding, schema.name) == ("protobuf", "protobuf", name)
+        assert schema.data == getattr(fm, name.split(".")[1]).get_schema().data      # foxglove-sdk's
+        assert published_schema_matches(name, schema.data)                       # foxglove-schemas-protobuf's
+    description = channels["/robot_description"]
+    schema = summary.schemas[description.schema_id]
+    assert (description.message_encoding, schema.encoding, schema.name) == ("json", "jsonschema", "std_msgs/String")
+    # read_log reads the JSON channels only
+    assert set(read_log(foxglove_log[0])) == set(TOPIC_SCHEMAS) | {"/robot_description"}
+
+
+def test_foxglove_messages_follow_the_run(foxglove_log):
+    from ismpc.orchestrator.log.foxglove import urdf_parents
+
+    path, frames, boxes, urdf = foxglove_log
+    data = read_log(path)
+    assert data["/robot_description"] == [(0.0, {"t_s": 0.0, "data": urdf})]
+    tf = _decoded(path, "/tf")
+    assert [t for t, _ in tf] == [round(t * 1e9) for t, _ in data["/plant/state"]]
+    log_time, last = tf[-1]
+    names = set(frames[0])
+    assert {t.child_frame_id for t in last.transforms} == names and len(last.transforms) == len(names)
+    assert all(t.timestamp.ToNanoseconds() == log_time for t in last.transforms)
+    parents = urdf_parents(urdf)
+    for t in last.transforms:
+        assert t.parent_frame_id == parents.get(t.child_frame_id, "world")
+    assert len(_decoded(path, "/scene/gait")) == len(data["/plant/state"])
+    footsteps = _decoded(path, "/scene/footsteps")
+    assert len(footsteps) == len(data["/planner/plan"])
+    plan = {e.id: e for e in footsteps[-1][1].entities}["plan"]
+    window = [s for s in data["/planner/plan"][-1][1]["footsteps"] if s["side"] != "both"]
+    assert [(c.pose.position.x, c.pose.position.y) for c in plan.cubes] == [(s["x_m"], s["y_m"]) for s in window]
+    (_, terrain), = _decoded(path, "/scene/terrain")
+    assert len(terrain.entities[0].cubes) == len(boxes) == 3
+    gait = _decoded(path, "/scene/gait")[-1][1].entities[0]
+    zmp = data["/mpc/output"][-1][1]["zmp_m"]
+    assert any((s.pose.position.x, s.pose.position.y, s.pose.position.z) == tuple(zmp) for s in gait.spheres)
+    push = [e for t, u in _decoded(path, "/scene/gait") for e in u.entities if e.arrows]
+    assert push and all(1.0 - 1e-9 <= e.timestamp.ToNanoseconds() / 1e9 <= 1.1 + 1e-9 for e in push)
+
+
+def _compose(transforms):
+    """World poses {frame: (position, rotation matrix)} from parent -> child transforms."""
+    from scipy.spatial.transform import Rotation
+
+    by_child = {t.child_frame_id: t for t in transforms}
+    poses = {"world": (np.zeros(3), np.eye(3))}
+
+    def pose(frame):
+        if frame not in poses:
+            t = by_child[frame]
+            p, r = pose(t.parent_frame_id)
+            q = t.rotation
+            local = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+            poses[frame] = (p + r @ [t.translation.x, t.translation.y, t.translation.z], r @ local)
+        return poses[frame]
+
+    return {f: pose(f) for f in by_child}
+
+
+def test_link_transforms_compose_to_the_plant_s_link_frames(foxglove_log):
+    from scipy.spatial.transform import Rotation
+
+    path, (names, positions, quats), _, _ = foxglove_log
+    world = _compose(_decoded(path, "/tf")[-1][1].transforms)
+    for name, p, q in zip(names, positions, quats):
+        assert world[name][0] == pytest.approx(p, abs=1e-7)
+        assert world[name][1] == pytest.approx(Rotation.from_quat(q).as_matrix(), abs=1e-7)
+    for sole in ("l_sole", "r_sole"):            # HRP-4 stands on the ground
+        assert abs(world[sole][0][2]) < 5e-3
+
+
+def test_relative_transforms_invert_world_poses():
+    from scipy.spatial.transform import Rotation
+
+    from ismpc.orchestrator.log.foxglove import relative_transforms
+
+    rng = np.random.default_rng(3)
+    names = ("a", "b", "c", "d")
+    parents = {"b": "a", "c": "b", "d": "a"}
+    positions, quats = rng.normal(size=(4, 3)), Rotation.random(4, random_state=4).as_quat()
+    rows = relative_transforms(names, positions, quats, parents)
+    assert [(p, c) for p, c, _, _ in rows] == [("world", "a"), ("a", "b"), ("b", "c"), ("a", "d")]
+    index = dict(zip(names, range(4)))
+    for parent, child, t, q in rows:
+        if parent == "world":
+            continue
+        rp = Rotation.from_quat(quats[index[parent]])
+        assert positions[index[parent]] + rp.apply(t) == pytest.approx(positions[index[child]])
+        assert (rp * Rotation.from_quat(q)).as_matrix() == pytest.approx(Rotation.from_quat(quats[index[child]]).as_matrix())
+
+
+def test_a_failing_observer_is_dropped_and_the_log_says_so(tmp_path):
+    calls = []
+
+    def broken(log, topic, t_s, message):
+        calls.append(topic)
+        raise RuntimeError("boom")
+
+    path = tmp_path / "log.mcap"
+    with McapLog(path) as log:
+        log.observe(broken)
+        log.write(*syn.tick_messages(0, DELTA_S)[0])
+        log.write(*syn.tick_messages(1, DELTA_S)[0])
+    assert calls == ["/mpc/output"]
+    (_, event), = read_log(path)["/events"]
+    assert event["kind"] == "error" and "boom" in event["detail"]
+    with McapLog(tmp_path / "b.mcap") as log:
+        with pytest.raises(LogError, match="JSON schema"):
+            log.write_encoded("/mpc/output", 0.0, b"", "x", "protobuf", b"", "protobuf")
+
+
+def test_run_info_carries_the_terrain():
+    pytest.importorskip("jsonschema")
+    from ismpc.orchestrator.log.topics import terrain_from_payload, terrain_payload
+
+    terrain = _stairs()
+    payload = json.loads(json.dumps(terrain_payload(terrain)))
+    assert terrain_from_payload(payload) == terrain
+    assert terrain_from_payload(None).patches == ()
+    assert validation_errors("/run/info", {**syn.run_info(), "t_s": 0.0, "terrain": payload}) == []
+
+
+def test_the_foxglove_layout_file_is_generated_and_names_real_channels():
+    from pathlib import Path
+
+    from ismpc.orchestrator.log.foxglove_layout import layout, layout_json
+    from ismpc.orchestrator.log.topics import FOXGLOVE_JSON_SCHEMAS, FOXGLOVE_TOPICS
+    from ismpc.robots import ROBOT_NAMES, load_robot
+
+    stored = Path(__file__).resolve().parents[1] / "docs" / "foxglove" / "ismpc_layout.json"
+    assert stored.read_text() == layout_json(), "regenerate: python -m ismpc.orchestrator.log.foxglove_layout"
+    config = layout()["configById"]
+    three_d = config.pop("3D!ismpc")
+    assert set(three_d["topics"]) <= set(FOXGLOVE_TOPICS) | set(FOXGLOVE_JSON_SCHEMAS)
+    assert all(load_robot(r).base_link == three_d["followTf"] for r in ROBOT_NAMES)
+    assert len(config) == 4
+    import re
+
+    for panel in config.values():
+        for entry in panel["paths"]:
+            for path in filter(None, (entry["value"], entry.get("xValuePath"))):
+                topic, field, index = re.fullmatch(r"(/[a-z_/]+)\.([a-z_A-Z0-9]+)(?:\[(\d)\])?", path).groups()
+                schema = TOPIC_SCHEMAS[topic]["properties"][field]
+                assert (schema["type"] in ("array", ["array", "null"])) == (index is not None), path

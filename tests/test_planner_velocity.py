@@ -227,10 +227,14 @@ def test_com_height_lowered_under_an_overhang_and_back_up_after():
     assert all(x == P.com_height_m for x in h[:first - 2] + h[last + 3:])
 
 
-def test_overhang_too_low_is_clamped_to_the_lowest_crouch():
+def test_overhang_too_low_for_the_lowest_crouch_stops_the_plan_before_it():
+    # 1.0 m leaves 0.25 m for the CoM once the head's clearance is off: below the lowest crouch
     terrain = Terrain(overhangs=(Overhang((2.0, 2.5), (-1.5, 1.5), (1.0, 1.6)),))
-    _, plan = walk(0.3, terrain, horizon_s=12.0)
-    assert min(f.com_height_m for f in plan.footsteps) == P.min_com_height_m
+    planner, plan = walk(0.3, terrain, horizon_s=12.0)
+    assert planner.stops and planner.stops[0].kind == "overhang"
+    assert max(f.x_m for f in plan.footsteps) + P.foot_length_m <= 2.0 + 1e-9
+    # approaching it the CoM goes down, never below the lowest crouch
+    assert min(f.com_height_m for f in plan.footsteps) >= P.min_com_height_m
 
 
 def test_commanded_com_height_is_the_reference():

@@ -16,11 +16,14 @@ def test_validate_exit_codes_and_messages(tmp_path, capsys):
     bad.write_text("robot: hrp4\nduration_s: 10\ncommand:\n  - {t_s: 0, vx_mps: 0.3}\n"
                    "terrain:\n  ramps:\n    - {x_m: [0, 1], y_m: [0, 1], z_m: 0, slope_deg: steep}\n")
     missing = tmp_path / "missing.yaml"
+    # the contract's example world has no ground between x = 2.3 and 4.0 m: valid, with a warning
+    gap = (f"{good}:7: terrain: warning: no ground at x = 2.47 m, y = -0.12 m and no footstep "
+           f"fits before it: the planner stops at the edge")
     assert main(["validate", str(good)]) == 0
-    assert capsys.readouterr().out == f"{good}: valid\n"
+    assert capsys.readouterr().out == f"{gap}\n{good}: valid (1 warning(s))\n"
     assert main(["validate", str(good), str(bad), str(missing)]) == 2
     out = capsys.readouterr().out.splitlines()
-    assert out == [f"{good}: valid",
+    assert out == [gap, f"{good}: valid (1 warning(s))",
                    f"{bad}:7: terrain.ramps[0].slope_deg: expected a number, got 'steep'",
                    f"{missing}: no such file",
                    "2 of 3 file(s) invalid"]
@@ -31,7 +34,8 @@ def test_validate_set_overrides(capsys):
     assert main(["validate", str(both)]) == 2
     assert "footsteps: `command` and `footsteps` are both given" in capsys.readouterr().out
     assert main(["validate", "-q", str(both), "--set", "footsteps=null"]) == 0
-    assert capsys.readouterr().out == ""
+    assert capsys.readouterr().out.endswith("warning: no ground at x = 2.47 m, y = -0.12 m and no "
+                                            "footstep fits before it: the planner stops at the edge\n")
     assert main(["validate", "-q", str(both), "--set", "footsteps=", "--set", "mpc.delta_s=0"]) == 2
     assert capsys.readouterr().out == "--set mpc.delta_s=0: mpc.delta_s: must be > 0, got 0\n"
 

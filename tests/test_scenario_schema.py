@@ -32,7 +32,9 @@ PLANNER_KEYS = {"alpha", "T_bar_s", "L_bar_m", "L_max_m", "double_support_fracti
                 "foot_distance_m", "swing_height_m"}
 PLANT_KEYS = {"physics_rate_hz", "friction", "gui", "solver_iterations", "com_filter_gain",
               "flight_com_z_gain", "running_stance_vz_gain", "flight_com_vx_gain",
-              "flight_com_vy_gain", "flight_attitude_gain"}
+              "flight_com_vy_gain", "flight_attitude_gain",
+              "mass_scale", "trunk_com_offset_m", "push_time_shift_s",   # `ismpc robustness`'s model errors
+              "sensor_noise", "sensor_delay_ticks"}   # the sensor model (orchestrator/plant/sensors.py)
 UNITS = {"_s": " s", "_m": " m", "_mps": "m/s", "_N": " N", "_deg": "deg", "_rad": "rad",
          "_radps": "rad/s", "_hz": "Hz", "_kg": "kg", "_mps2": "m/s^2"}
 
@@ -126,7 +128,8 @@ def test_schema_keys_are_the_contract_plus_the_documented_sections():
     assert {p[len("planner."):] for p in paths if p.startswith("planner.")} == PLANNER_KEYS
     assert {p[len("plant."):] for p in paths if p.startswith("plant.")} == PLANT_KEYS
     added = paths - CONTRACT
-    assert {p.split(".")[0] for p in added} <= {"mpc", "planner", "plant"}
+    assert {p.split(".")[0] for p in added} <= {"mpc", "planner", "plant", "criteria"}
+    assert {p for p in added if p.startswith("criteria")} == {"criteria.min_airborne_fraction"}
     markdown = keys_markdown()
     for path in paths:
         assert f"| `{path}` |" in markdown

@@ -15,6 +15,7 @@ from ismpc.fmus.fmi.plan_codec import N_PLAN, encode_plan, plan_variables
 from ismpc.fmus.fmi.variables import FmiVar, check_unique
 from ismpc.fmus.planner.commands import VelocityCommand
 from ismpc.fmus.planner.params import PlannerParams, hrp4_planner_params, op3_planner_params
+from ismpc.fmus.planner.reach import TerrainStop
 from ismpc.fmus.planner.stance import StartFeet
 from ismpc.robots import load_robot
 
@@ -42,6 +43,10 @@ SETTINGS = (
      "an overhang and up after"),
     ("first_support_side", "String", "", "support foot of the first step from standing: left or right"),
     ("time_quantum_s", "Real", "s", "> 0: phase durations rounded to multiples of this"),
+    ("max_step_height_m", "Real", "m", "largest rise or drop between footsteps (the MPC's "
+     "Delta z_f^max): the plan stops before a higher riser"),
+    ("friction_coefficient", "Real", "1", "ground friction the planner assumes: the plan stops "
+     "before a ramp with tan(slope) above it"),
 )
 _UNSET = {"Real": -1.0, "Integer": -1, "String": ""}
 
@@ -86,6 +91,17 @@ OUTPUTS = (
     *plan_variables("output"),
     FmiVar("window_truncated", "Boolean", "output",
            f"true: the window needed more than {N_PLAN} footsteps and was cut"),
+    FmiVar("terrain_stop", "Integer", "output",
+           "why the plan stops short of the command: 0 it does not, 1 a riser above "
+           "planner_max_step_height_m, 2 an overhang lower than the robot crouches, 3 a ramp "
+           "steeper than friction holds, 4 no ground ahead"),
+    FmiVar("terrain_stop_x_m", "Real", "output", "where the refused footstep would have gone, x",
+           unit="m"),
+    FmiVar("terrain_stop_y_m", "Real", "output", "where the refused footstep would have gone, y",
+           unit="m"),
+    FmiVar("terrain_stop_value", "Real", "output", "the refused terrain's figure: riser height (m), "
+           "CoM height left under the overhang (m), ramp slope (deg)", unit="1"),
+    FmiVar("terrain_stop_limit", "Real", "output", "the bound it exceeds, in the same unit", unit="1"),
 )
 
 VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
@@ -129,8 +145,11 @@ def landed(support: tuple[Footstep, ...], values: Mapping[str, Any]) -> tuple[Fo
     return tuple(replace(f, x_m=float(feet[f.side][0]), y_m=float(feet[f.side][1])) for f in support)
 
 
-def output_values(window: Plan) -> dict[str, Any]:
-    """Outputs of a plan window (cut to N_PLAN footsteps)."""
+def output_values(window: Plan, stop: TerrainStop | None = None) -> dict[str, Any]:
+    """Outputs of a plan window (cut to N_PLAN footsteps) and of the terrain stop of its plan."""
     values = encode_plan(Plan(window.footsteps[:N_PLAN]))
     values["window_truncated"] = len(window.footsteps) > N_PLAN
+    values["terrain_stop"] = 0 if stop is None else stop.code
+    for name in ("x_m", "y_m", "value", "limit"):
+        values[f"terrain_stop_{name}"] = 0.0 if stop is None else float(getattr(stop, name))
     return values

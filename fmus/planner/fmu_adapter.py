@@ -102,4 +102,4 @@ class IsmpcPlanner(Fmi2Slave):
             return
         self._planner.commands.receive(command(v, t_s))
         plan = self._planner.replan(t_s, lambda support: landed(support, v))
-        v.update(output_values(window(plan, t_s, horizon_s)))
+        v.update(output_values(window(plan, t_s, horizon_s), self._planner.terrain_stop))

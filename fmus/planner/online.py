@@ -78,6 +78,12 @@ class OnlinePlanner:
         self.plan = planner.plan_from_standing(t0_s, start, self.commands.schedule)
 
     @property
+    def terrain_stop(self):
+        """The first footstep of the current plan that the terrain refused (a TerrainStop of
+        ismpc.fmus.planner.reach), None when the plan goes where the commands ask."""
+        return self.planner.stops[0] if self.planner.stops else None
+
+    @property
     def history_steps(self) -> int:
         return int(self.planner.params.overhang_margin_steps)
 

@@ -34,6 +34,8 @@ class PlannerParams:
     overhang_margin_steps: int = 2          # steps over which the CoM goes down before an overhang and up after
     first_support_side: str = "right"       # support foot of the first step from standing
     time_quantum_s: float = 0.0             # > 0: phase durations rounded to multiples (e.g. the MPC delta)
+    max_step_height_m: float = math.inf     # largest rise or drop between footsteps (the MPC's Delta z_f^max)
+    friction_coefficient: float = math.inf  # friction the planner assumes: ramps with tan(slope) > this stop it
 
     def __post_init__(self) -> None:
         for name in ("alpha", "T_bar_s", "L_max_m", "foot_distance_m", "foot_length_m",
@@ -60,6 +62,10 @@ class PlannerParams:
         if self.first_support_side not in ("left", "right"):
             raise ConfigError(
                 f"planner.first_support_side must be 'left' or 'right', got {self.first_support_side!r}")
+        for name in ("max_step_height_m", "friction_coefficient"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and value > 0):
+                raise ConfigError(f"planner.{name} must be a positive number, got {value!r}")
         if not self.time_quantum_s >= 0:
             raise ConfigError(f"planner.time_quantum_s must be >= 0, got {self.time_quantum_s!r}")
 
@@ -92,7 +98,7 @@ def hrp4_planner_params(**overrides: Any) -> PlannerParams:
         alpha=0.4, T_bar_s=0.9, L_bar_m=0.3, L_max_m=0.35, double_support_fraction=0.25,
         foot_distance_m=0.25, foot_length_m=0.22, foot_width_m=0.12, com_height_m=0.70,
         head_clearance_m=0.75, min_com_height_m=0.50, initial_double_support_s=1.0,
-        preview_horizon_s=2.0, time_quantum_s=0.01,
+        preview_horizon_s=2.0, time_quantum_s=0.01, max_step_height_m=0.25, friction_coefficient=1.0,
     )
     values.update(overrides)
     return PlannerParams(**values)
@@ -108,7 +114,7 @@ def op3_planner_params(**overrides: Any) -> PlannerParams:
         alpha=0.4, T_bar_s=0.6, L_bar_m=0.07, L_max_m=0.15, double_support_fraction=0.25,
         foot_distance_m=0.09, foot_length_m=0.127, foot_width_m=0.078, com_height_m=0.22,
         head_clearance_m=0.255, min_com_height_m=0.19, initial_double_support_s=0.6,
-        preview_horizon_s=2.0, time_quantum_s=0.025,
+        preview_horizon_s=2.0, time_quantum_s=0.025, max_step_height_m=0.08, friction_coefficient=1.0,
     )
     values.update(overrides)
     return PlannerParams(**values)

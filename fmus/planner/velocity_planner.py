@@ -34,6 +34,7 @@ from ismpc.fmus.planner.com_height import com_heights_m
 from ismpc.fmus.planner.commands import CommandSchedule, VelocityCommand
 from ismpc.fmus.planner.elevation import ElevationMap
 from ismpc.fmus.planner.params import PlannerParams
+from ismpc.fmus.planner.reach import TerrainStop, footstep_stop, last_admissible_m
 from ismpc.fmus.planner.stance import (StartFeet, centre_of_foot_m, foot_footstep, foot_of_centre_m, other_side,
                      stance_footstep)
 from ismpc.fmus.planner.step_timing import step_timing
@@ -52,6 +53,7 @@ class VelocityPlanner:
     def __init__(self, params: PlannerParams, terrain: Terrain | None = None) -> None:
         self.params = params
         self.elevation = ElevationMap(terrain)
+        self.stops: list[TerrainStop] = []   # footsteps of the last plan refused by the terrain
 
     def nominal_com_height_m(self, command: VelocityCommand) -> float:
         """The command's com_height_m, or the default."""
@@ -81,24 +83,30 @@ class VelocityPlanner:
                 f"does not contain t_s = {t_s:.4f} s: pass the footsteps on the ground at t_s")
         horizon_end_s = t_s + self.params.preview_horizon_s
         steps, nominal = list(fixed), [f.com_height_m for f in fixed]
+        stops: list[tuple[int, TerrainStop]] = []
         keep = None
         while keep is None or len(steps) < keep + self.params.overhang_margin_steps:
             if len(steps) >= _MAX_FOOTSTEPS:
                 raise PlanError(f"more than {_MAX_FOOTSTEPS} footsteps in the preview horizon: "
                                 f"check planner.preview_horizon_s and the step timing parameters")
-            footstep, h_m = self._next_footstep(steps[-1], commands)
+            footstep, h_m, stop = self._next_footstep(steps[-1], commands)
+            if stop is not None:
+                stops.append((len(steps), stop))
             steps.append(footstep)
             nominal.append(h_m)
             if keep is None and footstep.start_s > horizon_end_s:
                 keep = len(steps)
+        self.stops = [stop for j, stop in stops if j < keep]
         heights = com_heights_m(steps, nominal, self.elevation, self.params)
         planned = [f if j < len(fixed) else replace(f, com_height_m=heights[j])
                    for j, f in enumerate(steps[:keep])]
         return Plan(tuple(planned))
 
     # -- one footstep ---------------------------------------------------------------------
-    def _next_footstep(self, prev: Footstep, commands: CommandSchedule) -> tuple[Footstep, float]:
-        """The footstep after prev, its step timing, and its nominal CoM height."""
+    def _next_footstep(self, prev: Footstep,
+                       commands: CommandSchedule) -> tuple[Footstep, float, TerrainStop | None]:
+        """The footstep after prev, its nominal CoM height, and why the terrain refused where the
+        command would have put it (None: it did not)."""
         p = self.params
         start_s = prev.end_s
         command = commands.at(start_s)
@@ -106,9 +114,9 @@ class VelocityPlanner:
         h_m = self.nominal_com_height_m(command)
         if prev.side == "both":
             return foot_footstep(prev, p.first_support_side, self.elevation, p, start_s,  # type: ignore[arg-type]
-                                 timing.single_support_s, timing.transition_s, "walk", h_m), h_m
+                                 timing.single_support_s, timing.transition_s, "walk", h_m), h_m, None
         side = other_side(prev.side)
-        x_m, y_m, yaw_rad = self._stride_target(prev, side, commands.at(prev.start_s))
+        x_m, y_m, yaw_rad, stop = self._stride_target(prev, side, commands.at(prev.start_s))
         surface = self.elevation.footprint_surface(x_m, y_m, yaw_rad, p.foot_size_m)
         z_m = surface.height_at_m(x_m) if surface else self.elevation.height_at_m(x_m, y_m)
         slope_rad = surface.slope_rad if surface else self.elevation.slope_at_rad(x_m, y_m)
@@ -119,11 +127,13 @@ class VelocityPlanner:
             region=self.elevation.footstep_region(x_m, y_m, yaw_rad, p.foot_size_m),
             slope_rad=slope_rad,
         )
-        return footstep, h_m
+        return footstep, h_m, stop
 
     def _stride_target(self, prev: Footstep, side: str,
-                       command: VelocityCommand) -> tuple[float, float, float]:
-        """Where the `side` foot lands after step prev: (x_m, y_m, yaw_rad), moved back to fit."""
+                       command: VelocityCommand) -> tuple[float, float, float, TerrainStop | None]:
+        """Where the `side` foot lands after step prev: (x_m, y_m, yaw_rad), moved back to fit,
+        and why the terrain refused the command's target (ismpc.fmus.planner.reach; None: it did
+        not)."""
         p = self.params
         duration_s = prev.single_support_s + prev.transition_s
         dx_m, dy_m = command.vx_mps * duration_s, command.vy_mps * duration_s   # L = v T
@@ -139,9 +149,10 @@ class VelocityPlanner:
         c, s = math.cos(chord_heading), math.sin(chord_heading)
         nx_m, ny_m = cx_m + k * (c * dx_m - s * dy_m), cy_m + k * (s * dx_m + c * dy_m)
         x_m, y_m = foot_of_centre_m(nx_m, ny_m, yaw_rad, side, p.foot_distance_m)  # type: ignore[arg-type]
+        back = foot_of_centre_m(cx_m, cy_m, yaw_rad, side, p.foot_distance_m)  # type: ignore[arg-type]
+        target, stop = (x_m, y_m), None
         if not self.elevation.fits(x_m, y_m, yaw_rad, p.foot_size_m):
             # section 6: translate the footstep back toward the previous one until it fits
-            back = foot_of_centre_m(cx_m, cy_m, yaw_rad, side, p.foot_distance_m)  # type: ignore[arg-type]
             fitted = self.elevation.fit_toward(x_m, y_m, yaw_rad, back, p.foot_size_m)
             bx_m, by_m = fitted if fitted is not None else back
             stride_m = math.hypot(x_m - back[0], y_m - back[1])
@@ -155,4 +166,11 @@ class VelocityPlanner:
                 if forward is not None:
                     bx_m, by_m = forward
             x_m, y_m = bx_m, by_m
-        return x_m, y_m, yaw_rad
+            stayed = math.hypot(x_m - back[0], y_m - back[1]) < 1e-6
+            if stayed and stride_m > 1e-6 and self.elevation.surface_at(*target) is None:
+                stop = TerrainStop("gap", *target)   # no ground ahead: the foot stays beside prev
+        refused = footstep_stop(prev, x_m, y_m, yaw_rad, self.elevation, p)
+        if refused is not None:   # terrain the robot cannot take: stop before it
+            x_m, y_m = last_admissible_m(prev, (x_m, y_m), back, yaw_rad, self.elevation, p)
+            stop = refused
+        return x_m, y_m, yaw_rad, stop

@@ -52,6 +52,7 @@ from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.mpc import ComState, MpcOutput
+from ismpc.fmus.planner.reach import TerrainStop
 from ismpc.orchestrator.cosim.inprocess_chain import command_schedule
 from ismpc.orchestrator.config import RunConfig
 from ismpc.orchestrator.cosim.bus import Bus
@@ -180,6 +181,13 @@ class FmuChain:
         """The planner FMU's current window (index 0: the current support), the plan the MPC
         ticked on; MpcOutput footstep indices refer to it."""
         return self._plan
+
+    @property
+    def terrain_stop(self) -> TerrainStop | None:
+        """The planner FMU's terrain_stop outputs: why its plan stops short of the command."""
+        v = self.bus.values("planner")
+        return TerrainStop.from_code(v["terrain_stop"], v["terrain_stop_x_m"], v["terrain_stop_y_m"],
+                                     v["terrain_stop_value"], v["terrain_stop_limit"])
 
     def tick(self, t_s: float, com: ComState,
              swing_foot_xy: np.ndarray | None = None) -> tuple[MpcOutput, bool]:

@@ -11,6 +11,7 @@ import numpy as np
 
 from ismpc.fmus.common.plan import Plan
 from ismpc.fmus.planner.online import OnlinePlanner
+from ismpc.fmus.planner.reach import TerrainStop
 from ismpc.fmus.mpc import ComState, IsMpc, MpcOutput
 from ismpc.fmus.planner import (CommandSchedule, FootstepSpec, StartFeet, VelocityCommand, VelocityPlanner,
                             explicit_plan)
@@ -104,6 +105,11 @@ class InProcessChain:
     @property
     def plan(self) -> Plan:
         return self.planner.plan
+
+    @property
+    def terrain_stop(self) -> TerrainStop | None:
+        """Why the planner's current plan stops short of the command (None: it does not)."""
+        return self.planner.online.terrain_stop if self.planner.online is not None else None
 
     def tick(self, t_s: float, com: ComState, swing_foot_xy: np.ndarray | None = None) -> tuple[MpcOutput, bool]:
         """The MPC tick at t_s (s) on the plan, after a replan if the command changed at t_s;

@@ -12,6 +12,11 @@ back until that write is complete, so a record is never cut in half.
 
 Timestamps: log_time = publish_time = t_s in integer nanoseconds; every
 payload also carries `t_s` (s).
+
+Besides the JSON channels, `write_encoded` logs messages already encoded with a
+schema of their own (Foxglove's protobuf messages); `read_log` reads the JSON
+channels only. Observers (`observe`) see every JSON message after it is written,
+to derive messages of their own (orchestrator/log/foxglove.py does).
 """
 from __future__ import annotations
 
@@ -26,7 +31,7 @@ from mcap.reader import NonSeekingReader, make_reader
 from mcap.writer import CompressionType, Writer
 
 from ismpc.fmus.common.errors import IsmpcError
-from ismpc.orchestrator.log.topics import TOPIC_SCHEMAS
+from ismpc.orchestrator.log.topics import FOXGLOVE_JSON_SCHEMAS, TOPIC_SCHEMAS
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 NS_PER_S = 1_000_000_000
@@ -98,7 +103,7 @@ class McapLog:
     """A run log in MCAP: `with McapLog(path) as log: log.write("/mpc/output", t_s, {...})`.
 
     path: file to create (parent folders are made). schemas: topic -> JSON
-    schema (default: log_topics.TOPIC_SCHEMAS); a channel is registered the
+    schema (default: topics.TOPIC_SCHEMAS and FOXGLOVE_JSON_SCHEMAS); a channel is registered the
     first time its topic is written. chunk_size_bytes: uncompressed size at
     which a chunk is closed and written out (small: the file follows the run).
     handle_signals: hold back SIGINT/SIGTERM during writes and turn SIGTERM
@@ -108,8 +113,9 @@ class McapLog:
     def __init__(self, path: str | Path, schemas: dict[str, dict] | None = None,
                  chunk_size_bytes: int = 32 * 1024, handle_signals: bool = True):
         self.path = Path(path)
-        self._schemas = dict(TOPIC_SCHEMAS if schemas is None else schemas)
+        self._schemas = dict({**TOPIC_SCHEMAS, **FOXGLOVE_JSON_SCHEMAS} if schemas is None else schemas)
         self._channels: dict[str, int] = {}
+        self._observers: list = []
         self.message_count = 0
         self._busy = False          # inside a write: signals wait
         self._pending: int | None = None
@@ -172,23 +178,67 @@ class McapLog:
         self._channels[topic] = channel_id
         return channel_id
 
-    def write(self, topic: str, t_s: float, payload: dict) -> None:
-        """Log `payload` (JSON-able dict; numpy values allowed) on `topic` at simulated time t_s (s)."""
+    def _check_time(self, topic: str, t_s: float) -> int:
         if self.closed:
             raise LogError(f"the log {self.path} is closed: write before leaving its `with` block")
         if not (isinstance(t_s, (int, float)) and math.isfinite(t_s) and t_s >= 0.0):
             raise LogError(f"{topic}: time t_s must be a finite number >= 0 s, got {t_s!r}")
+        return int(round(t_s * NS_PER_S))
+
+    def _add(self, channel_id: int, time_ns: int, data: bytes) -> None:
+        self._writer.add_message(channel_id=channel_id, log_time=time_ns, data=data,
+                                 publish_time=time_ns, sequence=self.message_count)
+        self.message_count += 1
+
+    def write(self, topic: str, t_s: float, payload: dict) -> None:
+        """Log `payload` (JSON-able dict; numpy values allowed) on `topic` at simulated time t_s (s)."""
+        time_ns = self._check_time(topic, t_s)
         message = {"t_s": float(t_s), **{k: v for k, v in payload.items() if k != "t_s"}}
         data = encode_payload(message)
-        time_ns = int(round(t_s * NS_PER_S))
         self._busy = True
         try:
-            channel_id = self._channels.get(topic) or self._channel(topic)
-            self._writer.add_message(channel_id=channel_id, log_time=time_ns, data=data,
-                                     publish_time=time_ns, sequence=self.message_count)
-            self.message_count += 1
+            self._add(self._channels.get(topic) or self._channel(topic), time_ns, data)
         finally:
             self._release()
+        if self._observers:
+            self._notify(topic, float(t_s), json.loads(data))
+
+    def _notify(self, topic: str, t_s: float, message: dict) -> None:
+        """Hand a message, as a reader will see it (plain JSON values), to the observers."""
+        for observer in list(self._observers):
+            try:
+                observer(self, topic, t_s, message)
+            except Exception as exc:   # a derived channel must never cost the run its log
+                self._observers.remove(observer)
+                name = getattr(observer, "__qualname__", type(observer).__name__)
+                self.write("/events", t_s, {"kind": "error",
+                                            "detail": f"{name} stopped: {type(exc).__name__}: {exc}"})
+
+    def write_encoded(self, topic: str, t_s: float, data: bytes, schema_name: str, schema_encoding: str,
+                      schema_data: bytes, message_encoding: str) -> None:
+        """Log a message already encoded (e.g. protobuf) on `topic`, whose channel carries the
+        given schema (registered with its first message), at simulated time t_s (s)."""
+        time_ns = self._check_time(topic, t_s)
+        self._busy = True
+        try:
+            channel_id = self._channels.get(topic)
+            if channel_id is None:
+                if topic in self._schemas:
+                    raise LogError(f"topic {topic} has a JSON schema: write it with write()")
+                schema_id = self._writer.register_schema(name=schema_name, encoding=schema_encoding,
+                                                         data=schema_data)
+                channel_id = self._writer.register_channel(topic=topic, message_encoding=message_encoding,
+                                                           schema_id=schema_id)
+                self._channels[topic] = channel_id
+            self._add(channel_id, time_ns, data)
+        finally:
+            self._release()
+
+    def observe(self, observer) -> None:
+        """Call observer(log, topic, t_s, message) after each JSON message is written (message as
+        read back: plain JSON values); an observer that raises is dropped and an /events error
+        says so."""
+        self._observers.append(observer)
 
     def close(self) -> None:
         """Finish the file (summary and footer) and restore the signal handlers; idempotent."""
@@ -226,7 +276,7 @@ def _messages(stream, recover: bool):
 
 
 def read_log(path: str | Path, recover: bool = False, topics: list[str] | None = None) -> LogData:
-    """Messages of a log: {topic: [(t_s, payload), ...]} in time order.
+    """Messages of a log's JSON channels: {topic: [(t_s, payload), ...]} in time order.
 
     recover: read a file without footer (a process killed with SIGKILL) up to
     its last complete chunk instead of raising LogError.
@@ -244,7 +294,7 @@ def read_log(path: str | Path, recover: bool = False, topics: list[str] | None =
                 make_reader(stream).get_summary()
                 stream.seek(0)
             for _, channel, message in _messages(stream, recover):
-                if topics is not None and channel.topic not in topics:
+                if (topics is not None and channel.topic not in topics) or channel.message_encoding != "json":
                     continue
                 payload = json.loads(message.data)
                 data.setdefault(channel.topic, []).append((message.log_time / NS_PER_S, payload))

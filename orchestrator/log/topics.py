@@ -11,7 +11,18 @@ Topics:
 - /planner/plan       each tick: the footstep plan window and the velocity command
 - /plant/state        each tick: the plant's measurements
 - /kinematics/command each tick: the joint targets and the IK task errors
+- /estimator/state    each tick, physics runs only (PHYSICS_TOPIC_SCHEMAS): the state estimate
+                      the controllers read, and its error against /plant/state
 - /events             when something happens: push, QP fallback, phase change, fall, ...
+
+For Foxglove's 3D panel (orchestrator/log/foxglove.py; a physics run, the first three):
+- /robot_description  once at start: the robot's URDF ({"data": text}, schema named std_msgs/String)
+- /tf                 each tick: foxglove.FrameTransforms, world -> base link and parent -> child
+                      link for every URDF joint (protobuf, Foxglove's published schema)
+- /scene/terrain      once at start: foxglove.SceneUpdate, the terrain's boxes
+- /scene/footsteps    with each /planner/plan: foxglove.SceneUpdate, the plan's footsteps
+- /scene/gait         each tick: foxglove.SceneUpdate, ZMP, CoM, measured CoP, adapted next
+                      footstep, a push while it acts
 """
 from __future__ import annotations
 
@@ -19,6 +30,7 @@ import dataclasses
 from typing import Any
 
 from ismpc.fmus.common.plan import Footstep
+from ismpc.fmus.common.terrain import Overhang, Patch, Ramp, Terrain
 
 NUMBER = {"type": "number"}
 NULLABLE_NUMBER = {"type": ["number", "null"]}
@@ -71,6 +83,14 @@ RUN_INFO = _object(
         "foot_width_m": _num("sole width along the foot y axis (m)"),
         "delta_s": _num("communication step / MPC sampling time (s)"),
         "plant": _str("plant kind (pybullet, model)"),
+        "terrain": {"type": "object", "description": "the scenario's terrain (terrain_payload): "
+                    "patches, ramps, overhangs; no patches: flat ground at z = 0",
+                    "properties": {
+                        "patches": {"type": "array", "items": {"type": "object", "required": ["x_m", "y_m", "z_m"]}},
+                        "ramps": {"type": "array", "items": {"type": "object",
+                                                             "required": ["x_m", "y_m", "z_m", "slope_deg"]}},
+                        "overhangs": {"type": "array", "items": {"type": "object", "required": ["x_m", "y_m", "z_m"]}},
+                    }},
     },
     ["robot"],
 )
@@ -149,6 +169,32 @@ PLANT_STATE = _object(
      "left_force_N", "right_force_N", "zmp_measured_m", "joint_positions_rad"],
 )
 
+ESTIMATOR_STATE = _object(
+    "ismpc.EstimatorState",
+    "The state estimate of one tick from the sensors (leg kinematics and the CoM Kalman filter; "
+    "world frame), and its error against the ground truth of the same tick (/plant/state).",
+    {
+        "estimate_t_s": _num("time of the sensor readings estimated from (s; t_s less the sensor delay)"),
+        "com_position_m": _vec(3, "estimated CoM (m)"),
+        "com_velocity_mps": _vec(3, "estimated CoM velocity (m/s)"),
+        "com_error_m": _vec(3, "estimated less true CoM (m)"),
+        "com_velocity_error_mps": _vec(3, "estimated less true CoM velocity (m/s)"),
+        "com_error_norm_m": _num("norm of com_error_m (m)"),
+        "kinematic_com_m": _vec(3, "the leg kinematics' CoM before the filter (m); null in flight", nullable=True),
+        "zmp_m": _vec(3, "estimated ZMP from the ankle force/torque sensors (m); null without force",
+                      nullable=True),
+        "zmp_error_m": _vec(3, "estimated less measured ZMP (m); null without force", nullable=True),
+        "base_position_m": _vec(3, "estimated base link position (m)", nullable=True),
+        "base_error_m": _vec(3, "estimated less true base link position (m)", nullable=True),
+        "left_contact": {"type": "boolean", "description": "the left ankle sensor reads a force"},
+        "right_contact": {"type": "boolean", "description": "the right ankle sensor reads a force"},
+        "stance": {"type": "array", "items": _str("foot", ["left", "right"]),
+                   "description": "the feet the base was placed from (empty in flight)"},
+    },
+    ["com_position_m", "com_velocity_mps", "com_error_m", "com_velocity_error_mps", "zmp_m",
+     "left_contact", "right_contact"],
+)
+
 KINEMATICS_COMMAND = _object(
     "ismpc.KinematicsCommand",
     "Joint position commands of one tick and the IK task errors.",
@@ -160,7 +206,7 @@ KINEMATICS_COMMAND = _object(
     ["joint_targets_rad", "com_error_m", "foot_error_m"],
 )
 
-EVENT_KINDS = ["push", "qp_fallback", "phase_change", "fall", "run_end", "error"]
+EVENT_KINDS = ["push", "qp_fallback", "phase_change", "fall", "terrain_stop", "run_end", "error"]
 
 EVENTS = _object(
     "ismpc.Event",
@@ -173,6 +219,16 @@ EVENTS = _object(
     ["kind", "detail"],
 )
 
+ROBOT_DESCRIPTION = {
+    "$schema": "http://json-schema.org/draft-07/schema#",
+    "title": "std_msgs/String",     # the name Foxglove's 3D panel looks for a URDF under
+    "description": "The robot's URDF (ismpc.RobotDescription), written once at the start of a physics run.",
+    "type": "object",
+    "properties": {"t_s": _num("simulated time (s)"), "data": _str("URDF XML text")},
+    "required": ["t_s", "data"],
+    "additionalProperties": True,
+}
+
 # topic -> JSON schema of its messages
 TOPIC_SCHEMAS: dict[str, dict] = {
     "/run/info": RUN_INFO,
@@ -182,6 +238,39 @@ TOPIC_SCHEMAS: dict[str, dict] = {
     "/kinematics/command": KINEMATICS_COMMAND,
     "/events": EVENTS,
 }
+
+# JSON topics of physics runs only, registered by the runner (McapLog.register_topic) when its
+# plant has a state estimator
+PHYSICS_TOPIC_SCHEMAS: dict[str, dict] = {"/estimator/state": ESTIMATOR_STATE}
+
+# JSON topics for Foxglove's 3D panel, written by physics runs only
+FOXGLOVE_JSON_SCHEMAS: dict[str, dict] = {"/robot_description": ROBOT_DESCRIPTION}
+
+# protobuf topics for Foxglove's 3D panel -> their schema (Foxglove's own, from foxglove-sdk)
+FOXGLOVE_TOPICS: dict[str, str] = {
+    "/tf": "foxglove.FrameTransforms",
+    "/scene/terrain": "foxglove.SceneUpdate",
+    "/scene/footsteps": "foxglove.SceneUpdate",
+    "/scene/gait": "foxglove.SceneUpdate",
+}
+
+
+def terrain_payload(terrain: Terrain) -> dict:
+    """A Terrain as the /run/info "terrain" object (lists of its patches, ramps and overhangs)."""
+    return dataclasses.asdict(terrain)
+
+
+def terrain_from_payload(payload: dict | None) -> Terrain:
+    """The Terrain of a /run/info "terrain" object; None (a log from before it was logged): flat."""
+    if not payload:
+        return Terrain()
+    pair = lambda v: (float(v[0]), float(v[1]))
+    return Terrain(
+        patches=tuple(Patch(pair(p["x_m"]), pair(p["y_m"]), float(p["z_m"])) for p in payload.get("patches", [])),
+        ramps=tuple(Ramp(pair(r["x_m"]), pair(r["y_m"]), float(r["z_m"]), float(r["slope_deg"]))
+                    for r in payload.get("ramps", [])),
+        overhangs=tuple(Overhang(pair(o["x_m"]), pair(o["y_m"]), pair(o["z_m"]))
+                        for o in payload.get("overhangs", [])))
 
 
 def footstep_payload(footstep: Footstep) -> dict:
@@ -196,5 +285,5 @@ def validation_errors(topic: str, payload: dict) -> list[str]:
     """Messages of every way `payload` breaks the schema of `topic` (needs the jsonschema package)."""
     import jsonschema
 
-    validator = jsonschema.Draft7Validator(TOPIC_SCHEMAS[topic])
+    validator = jsonschema.Draft7Validator({**TOPIC_SCHEMAS, **PHYSICS_TOPIC_SCHEMAS}[topic])
     return [f"{'.'.join(map(str, e.path)) or '<root>'}: {e.message}" for e in validator.iter_errors(payload)]

@@ -5,6 +5,7 @@ A plant takes the chain's outputs for one communication step and reports a Plant
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import partial
 
 import numpy as np
 
@@ -14,6 +15,9 @@ from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.mpc import MpcOutput, VhipPlant
 from ismpc.fmus.mpc.model_plant import FALL_DISTANCE_M
 from ismpc.orchestrator.config import RunConfig
+from ismpc.orchestrator.estimation import Estimate, StateEstimator
+from ismpc.orchestrator.plant.sensors import NOISE_STD, SensorChannel, SensorReadings, read_sensors
+from ismpc.orchestrator.plant.world import ground_height_m
 
 
 @dataclass(frozen=True)
@@ -95,7 +99,12 @@ def initial_feet(plan, foot_distance_m: float) -> dict:
 
 class PybulletPhysicsPlant:
     """PyBullet HRP-4 / OP3 with the kinematic controller turning the MPC's CoM and footsteps
-    into joint position targets."""
+    into joint position targets.
+
+    After each step the sensors (plant/sensors.py: encoders, IMU, ankle force/torque, with the
+    scenario's noise and delay) feed the state estimator (orchestrator/estimation/): its
+    `estimate` is what the controllers read (the MPC's CoM state, the kinematics' feedback);
+    state() is the ground truth, for the log and the criteria."""
 
     kind = "pybullet"
 
@@ -118,11 +127,21 @@ class PybulletPhysicsPlant:
         self.sim = PybulletPlant(spec, cfg.scenario.terrain, physics_rate_hz=p.physics_rate_hz,
                                  gui=p.gui, friction=p.friction, solver_iterations=p.solver_iterations,
                                  start_x_m=f0.x_m, start_y_m=f0.y_m, start_yaw_rad=f0.yaw_rad,
-                                 start_base_pose=(base[:3], base[3:]))
+                                 start_base_pose=(base[:3], base[3:]),
+                                 mass_scale=p.mass_scale, trunk_com_offset_m=p.trunk_com_offset_m)
         self.joint_targets = posture
         self.kin_out = start
         self._last = self.sim.measure()
         self.t_s = 0.0
+        self._grf_error_sq_N2: list[float] = []
+        self.sensors = SensorChannel(p.sensor_noise, p.sensor_delay_ticks, cfg.scenario.seed)
+        self.estimator = StateEstimator(robot.urdf_path, robot.left_sole_frame, robot.right_sole_frame,
+                                        robot.joint_names, cfg.mpc.delta_s, robot.foot_length_m,
+                                        robot.foot_width_m, NOISE_STD["force_N"] if p.sensor_noise else 0.0,
+                                        ground_height_m=partial(ground_height_m, cfg.scenario.terrain))
+        self._base_velocity_mps = None
+        self.estimate: Estimate = self.estimator.reset(self._read_sensors(), base[:3])
+        self._estimate_errors: list[tuple[float, float]] = []   # |CoM error| m, |CoM velocity error| m/s
 
     def state(self) -> PlantState:
         m = self._last
@@ -146,22 +165,54 @@ class PybulletPhysicsPlant:
                                          PhaseInfo(out.phase, side, out.phase_time_left_s),
                                          self._feedback(out))
             self.joint_targets = self.kin_out.joint_positions_rad
-        self.sim.step(self.cfg.mpc.delta_s, self.joint_targets)
+        self.sim.step(self.cfg.mpc.delta_s, self.joint_targets, planned_contact(out.support_side))
+        self._grf_error_sq_N2.append((self.sim.period_force_N - out.f_z_N) ** 2)
         self._last = self.sim.measure()
+        self.estimate = self.estimator.update(self._read_sensors())
+        self._estimate_errors.append(
+            (float(np.linalg.norm(self.estimate.com_position_m - self._last.com_position_m)),
+             float(np.linalg.norm(self.estimate.com_velocity_mps - self._last.com_velocity_mps))))
         self.t_s = t_next
 
+    def _read_sensors(self) -> SensorReadings:
+        """The sensors after the last measure(), through their noise and delay."""
+        clean, self._base_velocity_mps = read_sensors(self.sim, self._last, self._base_velocity_mps,
+                                                      self.cfg.mpc.delta_s)
+        self.readings = self.sensors(clean)
+        return self.readings
+
+    def metrics(self) -> dict:
+        """The plant's own run metrics (orchestrator/plant/stats.py), and grf_tracking_rms_N."""
+        rms = float(np.sqrt(np.mean(self._grf_error_sq_N2))) if self._grf_error_sq_N2 else None
+        errors = np.array(self._estimate_errors).reshape(-1, 2)
+        estimator = {} if not len(errors) else {
+            "estimator_com_error_rms_m": float(np.sqrt(np.mean(errors[:, 0] ** 2))),
+            "estimator_com_error_max_m": float(errors[:, 0].max()),
+            "estimator_com_velocity_error_rms_mps": float(np.sqrt(np.mean(errors[:, 1] ** 2))),
+            "estimator_com_velocity_error_max_mps": float(errors[:, 1].max())}
+        return {**self.sim.stats.metrics(), "grf_tracking_rms_N": rms, **estimator}
+
     def _feedback(self, out: MpcOutput) -> SupportFeedback:
-        """The measurement at out.t_s beside the MPC's CoM and ZMP at that instant (its output
-        CoM is the prediction one period later)."""
-        m, delta = self._last, self.cfg.mpc.delta_s
-        return SupportFeedback(np.asarray(m.com_position_m), np.asarray(m.zmp_m), np.asarray(out.zmp_m),
+        """The estimate at out.t_s beside the MPC's CoM and ZMP at that instant (its output CoM is
+        the prediction one period later)."""
+        e, delta = self.estimate, self.cfg.mpc.delta_s
+        return SupportFeedback(np.asarray(e.com_position_m), np.asarray(e.zmp_m), np.asarray(out.zmp_m),
                                out.com_position_m - delta * out.com_velocity_mps,
-                               (m.left_sole_yaw_rad, m.right_sole_yaw_rad),
-                               (m.left_sole_position_m[:2], m.right_sole_position_m[:2]),
-                               base_pitch_rad(m.base_orientation_quat_xyzw))
+                               (e.left_sole_yaw_rad, e.right_sole_yaw_rad),
+                               (e.left_sole_position_m[:2], e.right_sole_position_m[:2]),
+                               base_pitch_rad(e.base_orientation_quat_xyzw))
+
+    def link_frames(self):
+        """The URDF link frames in the world after the last step (PybulletPlant.link_frames)."""
+        return self.sim.link_frames()
 
     def close(self) -> None:
         self.sim.close()
+
+
+def planned_contact(support_side: str) -> tuple[bool, bool]:
+    """(left, right) on the ground in the MPC's phase: both in a double support, none in flight."""
+    return (support_side in ("left", "both"), support_side in ("right", "both"))
 
 
 def make_plant(kind: str, cfg: RunConfig, plan):

@@ -27,11 +27,11 @@ class Measurement:
     base_angular_velocity_radps: np.ndarray
     joint_positions_rad: dict[str, float]
     joint_velocities_radps: dict[str, float]
-    left_force_N: float                   # sum of the normal forces on the left foot
+    left_force_N: float                   # normal force on the left foot, mean over the last control period
     right_force_N: float
     left_contact: bool
     right_contact: bool
-    zmp_m: np.ndarray                     # centre of pressure of the ground contacts; NaN in flight
+    zmp_m: np.ndarray                     # centre of pressure over the last control period; NaN without force
     fallen: bool                          # latched from the first fall on
     fall_reason: str                      # "" while not fallen
     fall_time_s: float | None
@@ -82,6 +82,46 @@ def summarize_contacts(points, robot: RobotBody, world: World) -> ContactSummary
         total += f_n
     zmp = weighted / total if total > CONTACT_FORCE_MIN_N else np.full(3, np.nan)
     return ContactSummary(force[left], force[right], zmp, non_foot, overhang)
+
+
+def foot_forces_N(points, robot: RobotBody, world: World) -> tuple[float, float, np.ndarray]:
+    """(left, right) sums of the ground's normal forces on the feet (N), and the sum of the
+    ground contact points weighted by their normal forces (N m, for the centre of pressure)."""
+    left, right = robot.foot_links["left"], robot.foot_links["right"]
+    f_left = f_right = 0.0
+    weighted = np.zeros(3)
+    for pt in points:
+        if pt[_BODY_B] in world.ground_ids:
+            f_n = pt[_NORMAL_FORCE]
+            if pt[_LINK_A] == left:
+                f_left += f_n
+            elif pt[_LINK_A] == right:
+                f_right += f_n
+            weighted += f_n * np.asarray(pt[_POS_ON_B])
+    return f_left, f_right, weighted
+
+
+@dataclass
+class PeriodContacts:
+    """Ground contact forces summed over the physics steps of a control period: their means are
+    what a 6-axis force/torque sensor at each ankle gives once filtered over the period."""
+
+    steps: int = 0
+    left_N: float = 0.0
+    right_N: float = 0.0
+    weighted_Nm: np.ndarray = None
+
+    def add(self, left_N: float, right_N: float, weighted_Nm: np.ndarray) -> None:
+        self.steps += 1
+        self.left_N += left_N
+        self.right_N += right_N
+        self.weighted_Nm = weighted_Nm if self.weighted_Nm is None else self.weighted_Nm + weighted_Nm
+
+    def means(self) -> tuple[float, float, np.ndarray]:
+        """(left N, right N, centre of pressure m: NaN without force) averaged over the steps."""
+        total = self.left_N + self.right_N
+        cop = self.weighted_Nm / total if total > CONTACT_FORCE_MIN_N else np.full(3, np.nan)
+        return self.left_N / self.steps, self.right_N / self.steps, cop
 
 
 def events_only(points, robot: RobotBody, world: World) -> tuple[int | None, bool, bool]:

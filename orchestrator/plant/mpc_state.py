@@ -20,6 +20,9 @@ is constant and measured exactly, and an external push that changed it (one that
 flight, which no stance leg absorbs) reaches the MPC, which can then adapt the next footsteps.
 Horizontal positions stay the MPC's: the IK's world follows the stance feet (the heading
 correction), not the world frame.
+
+On the PyBullet plant "measured" is the state estimator's (controller_measurement): the CoM from
+the leg kinematics and a Kalman filter over the sensors, not the ground truth.
 """
 from __future__ import annotations
 
@@ -46,6 +49,14 @@ def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: Pla
     elif running_stance and plant.running_stance_vz_gain > 0.0:
         gv[2] = max(gv[2], plant.running_stance_vz_gain)
     return ComState(p_pred + g * (p_meas - p_pred), v_pred + gv * (v_meas - v_pred))
+
+
+def controller_measurement(plant, plant_state):
+    """What the controllers read of the plant for mpc_com_state: a PyBullet plant's state estimate
+    (its sensors through orchestrator/estimation/), never its ground truth; a plant without an
+    estimator (the point-mass model) is its state."""
+    estimate = getattr(plant, "estimate", None)
+    return plant_state if estimate is None else estimate
 
 
 def is_running_stance(out, plan) -> bool:

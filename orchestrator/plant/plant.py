@@ -21,7 +21,10 @@ from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.mpc.params import GRAVITY_MPS2
 from ismpc.robots import RobotSpec
-from ismpc.orchestrator.plant.measurement import CONTACT_FORCE_MIN_N, Measurement, events_only, frozen, summarize_contacts
+from ismpc.orchestrator.plant.measurement import (CONTACT_FORCE_MIN_N, Measurement, PeriodContacts, events_only,
+                                                 foot_forces_N, frozen, summarize_contacts)
+from ismpc.orchestrator.plant.sensors import FootWrenches
+from ismpc.orchestrator.plant.stats import PlantStats
 from ismpc.orchestrator.plant.robot import RobotBody, base_pose, load_body, place_at_base_pose, place_standing, whole_body_com
 from ismpc.orchestrator.plant.world import World, build_world, ground_height_m
 
@@ -39,7 +42,8 @@ class PybulletPlant:
                  position_gain: float = DEFAULT_POSITION_GAIN,
                  velocity_gain: float = DEFAULT_VELOCITY_GAIN,
                  start_x_m: float = 0.0, start_y_m: float = 0.0, start_yaw_rad: float = 0.0,
-                 start_base_pose: tuple | None = None, interpolate_targets: bool = True) -> None:
+                 start_base_pose: tuple | None = None, interpolate_targets: bool = True,
+                 mass_scale: float = 1.0, trunk_com_offset_m: float = 0.0) -> None:
         if not physics_rate_hz > 0:
             raise ConfigError(f"plant.physics_rate_hz must be positive, got {physics_rate_hz!r}")
         if friction < 0:
@@ -56,6 +60,7 @@ class PybulletPlant:
         self.start = (float(start_x_m), float(start_y_m), float(start_yaw_rad))
         self.start_base_pose = start_base_pose
         self.interpolate_targets = bool(interpolate_targets)
+        self.model_error = {"mass_scale": float(mass_scale), "trunk_com_offset_m": float(trunk_com_offset_m)}
         mode = pybullet.GUI if gui else pybullet.DIRECT
         self.client = bullet_client.BulletClient(connection_mode=mode)
         self.world: World | None = None
@@ -85,7 +90,7 @@ class PybulletPlant:
         c.setPhysicsEngineParameter(fixedTimeStep=1.0 / self.physics_rate_hz,
                                     numSolverIterations=self.solver_iterations, numSubSteps=0)
         self.world = build_world(c, self.terrain, self.friction)
-        self.body = load_body(c, self.spec)
+        self.body = load_body(c, self.spec, **self.model_error)
         if self.start_base_pose is not None and x_m is None and y_m is None and yaw_rad is None:
             place_at_base_pose(c, self.body, self.spec, *self.start_base_pose)
         else:
@@ -98,6 +103,13 @@ class PybulletPlant:
         self._wall_start = time.perf_counter()
         self._targets = dict(self.spec.initial_posture_rad)
         self._moving = False
+        self._forces_Nm = np.array(self.body.efforts_Nm, float)   # servo force limits, N m
+        n = len(self.spec.joint_names)
+        self._joint_v, self._joint_tau = np.zeros(n), np.zeros(n)   # after the last physics step
+        self.stats = PlantStats(self.spec.joint_names, self.body.actuators, self.body.efforts_Nm)
+        self.period_force_N = 0.0   # normal ground force averaged over the last step() call
+        self._period: PeriodContacts | None = None   # the contacts of the last step() call
+        self.foot_wrenches: FootWrenches | None = None   # per foot, the last step() call's (sensors.py)
         self._send_targets()
 
     def close(self) -> None:
@@ -125,7 +137,7 @@ class PybulletPlant:
         self.client.setJointMotorControlArray(
             self.body.body_id, self.body.indices, pybullet.POSITION_CONTROL,
             targetPositions=positions, targetVelocities=velocities,
-            forces=list(self.body.efforts_Nm), positionGains=[self.position_gain] * n,
+            forces=list(self._forces_Nm), positionGains=[self.position_gain] * n,
             velocityGains=[self.velocity_gain] * n)
 
     def apply_push(self, force_N, duration_s: float) -> None:
@@ -143,7 +155,8 @@ class PybulletPlant:
                               f"step {1.0 / self.physics_rate_hz} s; change it or plant.physics_rate_hz")
         return steps
 
-    def step(self, duration_s: float, joint_targets_rad: dict[str, float] | None = None) -> None:
+    def step(self, duration_s: float, joint_targets_rad: dict[str, float] | None = None,
+             planned_contact: tuple[bool, bool] | None = None) -> None:
         """Move the joint position targets (rad; joints not named keep theirs) to joint_targets_rad
         over duration_s and hold them.
 
@@ -172,9 +185,16 @@ class PybulletPlant:
         self._moving = ramp is not None
         c, body = self.client, self.body
         step_simulation, contact_points = c.stepSimulation, c.getContactPoints   # bound once: hot loop
+        drives, indices, stats = body.actuators, body.indices, self.stats
+        period = PeriodContacts()
+        wrenches = FootWrenches(body.foot_links, self.world.ground_ids)
         for i in range(n_steps):
+            if drives is not None:   # the torque-speed envelope for this physics step
+                self._forces_Nm = drives.force_limits_Nm(self._joint_v, self._joint_tau)
             if ramp is not None:
                 self._send_targets(ramp[0] + ramp[1] * ((i + 1) / n_steps), ramp[2])
+            elif drives is not None:   # targets held, new force limits
+                self._send_targets()
             if self._pushes:
                 com = c.getBasePositionAndOrientation(body.body_id)[0]
                 for push in self._pushes:
@@ -183,11 +203,23 @@ class PybulletPlant:
                 self._pushes = [p for p in self._pushes if p[1] > 0]
             step_simulation()
             self._tick += 1
-            link, overhang, sole = events_only(contact_points(bodyA=body.body_id), body, self.world)
+            states = c.getJointStates(body.body_id, indices)
+            self._joint_v = np.array([st[1] for st in states])
+            self._joint_tau = np.array([st[3] for st in states])
+            stats.joint(self._joint_v, self._joint_tau)
+            points = contact_points(bodyA=body.body_id)
+            f_left, f_right, weighted = foot_forces_N(points, body, self.world)
+            stats.contact(f_left, f_right, planned_contact)
+            period.add(f_left, f_right, weighted)
+            wrenches.add(points)
+            link, overhang, sole = events_only(points, body, self.world)
             self._overhang |= overhang
             self._sole_contact |= sole
             if link is not None:
                 self._fall(f"link {body.link_names[link]} touched the ground")
+        self.period_force_N = stats.period_force_N()
+        self._period = period if period.steps else None
+        self.foot_wrenches = wrenches if wrenches.steps else None
         self._check_base_height()
         if self.gui:     # pace a GUI run at real time
             time.sleep(max(0.0, self.t_s - (time.perf_counter() - self._wall_start)))
@@ -217,9 +249,12 @@ class PybulletPlant:
         names = self.spec.joint_names
         contacts = summarize_contacts(c.getContactPoints(bodyA=body.body_id), body, self.world)
         overhang = self._overhang or contacts.overhang
-        on_ground_N = contacts.left_force_N + contacts.right_force_N
-        left_contact, right_contact = (force_N > CONTACT_FORCE_MIN_N
-                                       for force_N in (contacts.left_force_N, contacts.right_force_N))
+        # the feet's forces and the CoP averaged over the last step() (the force sensors' filter);
+        # before any step, the instant's
+        left_N, right_N, zmp = ((contacts.left_force_N, contacts.right_force_N, contacts.zmp_m)
+                                if self._period is None else self._period.means())
+        on_ground_N = left_N + right_N
+        left_contact, right_contact = (force_N > CONTACT_FORCE_MIN_N for force_N in (left_N, right_N))
         sole_contact = self._sole_contact or on_ground_N > CONTACT_FORCE_MIN_N
         self._overhang = self._sole_contact = False
         return Measurement(
@@ -229,9 +264,9 @@ class PybulletPlant:
             base_angular_velocity_radps=frozen(omega),
             joint_positions_rad={n: s[0] for n, s in zip(names, states)},
             joint_velocities_radps={n: s[1] for n, s in zip(names, states)},
-            left_force_N=contacts.left_force_N, right_force_N=contacts.right_force_N,
+            left_force_N=left_N, right_force_N=right_N,
             left_contact=left_contact, right_contact=right_contact,
-            zmp_m=frozen(contacts.zmp_m), fallen=bool(self._fall_reason),
+            zmp_m=frozen(zmp), fallen=bool(self._fall_reason),
             fall_reason=self._fall_reason, fall_time_s=self._fall_time_s, overhang_contact=overhang,
             sole_contact=sole_contact,
             left_sole_yaw_rad=self._sole_yaw_rad("left") if left_contact else math.nan,
@@ -250,6 +285,17 @@ class PybulletPlant:
         frame = self.spec.left_sole_frame if side == "left" else self.spec.right_sole_frame
         position = self.client.getLinkState(self.body.body_id, self.body.link_index[frame])[4]
         return tuple(float(v) for v in position)
+
+    def link_frames(self) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
+        """(link names, positions (n, 3) m, quaternions xyzw (n, 4)) of every URDF link frame in the
+        world, the base link first, in the current state."""
+        c, body = self.client, self.body
+        n = len(body.masses_kg) - 1
+        base_pos, base_quat = base_pose(c, body)
+        states = c.getLinkStates(body.body_id, list(range(n)), computeForwardKinematics=1)
+        positions = np.array([base_pos] + [st[4] for st in states])
+        quats = np.array([base_quat] + [st[5] for st in states])
+        return (body.link_names[-1], *(body.link_names[i] for i in range(n))), positions, quats
 
     def real_time_factor(self) -> float:
         """Simulated time over wall time since the last reset (> 1: faster than real time)."""

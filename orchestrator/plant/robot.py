@@ -12,13 +12,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ismpc.fmus.common.errors import ConfigError
+from ismpc.orchestrator.plant.actuators import Actuators, actuators_from_spec
 from ismpc.robots import RobotSpec
+from ismpc.orchestrator.plant.model_error import perturbed_urdf, scale_masses
 
-# Torsional friction coefficient of the soles (PyBullet spinningFriction, m: the friction torque
-# about the contact normal per newton of normal force). Without it a sole in contact resists
-# yaw only through its contact points' lateral friction, and each lift-off of the other foot
-# spins the stance foot by 7-17 deg on a staircase; with 0.5 it stays within about 3.5 deg.
-SOLE_SPINNING_FRICTION_M = 0.5
+# Torsional friction of the soles (PyBullet spinningFriction, m: friction torque about the contact
+# normal per newton of normal force): none beyond what the contact points give. A flat rubber sole
+# of l x w = 0.22 x 0.12 m under uniform pressure resists yaw with mu N times the mean distance of
+# its points from the centre (0.067 m for HRP-4's sole); PyBullet's box-box contact puts four points
+# at the corners, whose lateral friction already resists with up to mu N times the corner distance
+# (0.125 m), more than the sole. An extra spinning friction would add to that.
+SOLE_SPINNING_FRICTION_M = 0.0
 
 
 @dataclass(frozen=True)
@@ -33,16 +37,20 @@ class RobotBody:
     base_inertial: tuple                 # (position, quaternion xyzw) of the base CoM frame
     foot_links: dict[str, int]           # "left"/"right" -> link carrying the sole collision box
     efforts_Nm: np.ndarray               # effort limit of each actuated joint, spec.joint_names order
+    actuators: Actuators | None = None   # the drives (speed, torque-speed, friction); None: ideal
 
     @property
     def indices(self) -> list[int]:
         return list(self.joint_index.values())
 
 
-def load_body(client, spec: RobotSpec) -> RobotBody:
-    """Load spec's URDF (inertias from the file, no self-collision, no velocity damping)."""
+def load_body(client, spec: RobotSpec, mass_scale: float = 1.0, trunk_com_offset_m: float = 0.0) -> RobotBody:
+    """Load spec's URDF (inertias from the file, no self-collision, no velocity damping); with
+    the model errors of plant/model_error.py (masses and inertias scaled, the trunk's CoM moved)."""
     flags = client.URDF_USE_INERTIA_FROM_FILE
-    body = client.loadURDF(str(spec.urdf_path), flags=flags)
+    with perturbed_urdf(spec.urdf_path, spec.torso_link, trunk_com_offset_m) as urdf:
+        body = client.loadURDF(urdf, flags=flags)
+    scale_masses(client, body, mass_scale)
     joint_index, link_index, efforts, parents = {}, {spec.base_link: -1}, {}, {}
     for i in range(client.getNumJoints(body)):
         info = client.getJointInfo(body, i)
@@ -65,9 +73,30 @@ def load_body(client, spec: RobotSpec) -> RobotBody:
     for foot in feet.values():
         client.changeDynamics(body, foot, lateralFriction=1.0,
                               spinningFriction=SOLE_SPINNING_FRICTION_M)
+    efforts_Nm = np.array([efforts[name] for name in spec.joint_names])
+    drives = None
+    if spec.actuators is not None:
+        drives = actuators_from_spec(spec.actuators, spec.joint_names, efforts_Nm,
+                                     f"robots/{spec.name}/robot.yaml")
+        _apply_drives(client, body, [joint_index[j] for j in spec.joint_names], drives)
     return RobotBody(body, joint_index, link_index, {v: k for k, v in link_index.items()},
-                     np.array(masses), (dyn[3], dyn[4]), feet,
-                     np.array([efforts[name] for name in spec.joint_names]))
+                     np.array(masses), (dyn[3], dyn[4]), feet, efforts_Nm, drives)
+
+
+def _apply_drives(client, body: int, indices: list[int], drives: Actuators) -> None:
+    """Speed limit and damping of each joint; its rotor inertia added to its child link about
+    the joint axis (the diagonal of I_r a a^T in the link's inertial frame)."""
+    for k, joint in enumerate(indices):
+        axis_link = np.array(client.getJointInfo(body, joint)[13], float)
+        info = client.getDynamicsInfo(body, joint)
+        inertia, inertial_orn = np.array(info[2], float), info[4]
+        rot = np.array(client.getMatrixFromQuaternion(inertial_orn)).reshape(3, 3)
+        axis = rot.T @ (axis_link / np.linalg.norm(axis_link))
+        # one property a call: PyBullet drops the inertia when it comes with the others
+        client.changeDynamics(body, joint, maxJointVelocity=float(drives.no_load_speed_radps[k]))
+        client.changeDynamics(body, joint, jointDamping=float(drives.damping_Nmsprad[k]))
+        client.changeDynamics(body, joint,
+                              localInertiaDiagonal=list(inertia + drives.rotor_inertia_kgm2[k] * axis ** 2))
 
 
 def set_base_pose(client, robot: RobotBody, position_m, quat_xyzw) -> None:

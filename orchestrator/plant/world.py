@@ -58,6 +58,43 @@ def ramp_box_pose(ramp) -> tuple[tuple[float, float, float], tuple[float, float,
     return half, centre, quat
 
 
+@dataclass(frozen=True)
+class TerrainBox:
+    """One static box of the world: its kind (a COLOURS key), half extents, centre, quaternion xyzw."""
+
+    kind: str
+    half_extents_m: tuple[float, float, float]
+    centre_m: tuple[float, float, float]
+    quat_xyzw: tuple[float, float, float, float]
+
+    @property
+    def colour(self) -> tuple[float, float, float, float]:
+        return COLOURS[self.kind]
+
+
+def floor_height_m(terrain: Terrain) -> float:
+    """Lowest point of the ground boxes (0 for the flat plane)."""
+    return min(p.z_m for p in terrain.patches) - FLOOR_DEPTH_M if terrain.patches else 0.0
+
+
+def terrain_boxes(terrain: Terrain) -> list[TerrainBox]:
+    """The boxes of the terrain, as build_world makes them: patches (down to the common floor),
+    ramps, overhangs; the flat ground plane of a terrain without patches is not among them."""
+    boxes = []
+    floor_z = floor_height_m(terrain)
+    for p in terrain.patches:
+        half = (0.5 * (p.x_m[1] - p.x_m[0]), 0.5 * (p.y_m[1] - p.y_m[0]), 0.5 * (p.z_m - floor_z))
+        centre = (0.5 * (p.x_m[0] + p.x_m[1]), 0.5 * (p.y_m[0] + p.y_m[1]), p.z_m - half[2])
+        boxes.append(TerrainBox("ground", half, centre, (0.0, 0.0, 0.0, 1.0)))
+    for r in terrain.ramps:
+        boxes.append(TerrainBox("ramp", *ramp_box_pose(r)))
+    for o in terrain.overhangs:
+        half = tuple(0.5 * (v[1] - v[0]) for v in (o.x_m, o.y_m, o.z_m))
+        centre = tuple(0.5 * (v[0] + v[1]) for v in (o.x_m, o.y_m, o.z_m))
+        boxes.append(TerrainBox("overhang", half, centre, (0.0, 0.0, 0.0, 1.0)))
+    return boxes
+
+
 def build_world(client, terrain: Terrain, friction: float) -> World:
     """Create the static bodies of terrain in client; friction is their lateral friction coefficient."""
     ground, overhangs = [], []
@@ -70,21 +107,10 @@ def build_world(client, terrain: Terrain, friction: float) -> World:
                                       baseVisualShapeIndex=visual)
         client.changeDynamics(body, -1, lateralFriction=friction)
         ground.append(body)
-        floor_z = 0.0
-    else:
-        floor_z = min(p.z_m for p in terrain.patches) - FLOOR_DEPTH_M
-        for p in terrain.patches:
-            half = (0.5 * (p.x_m[1] - p.x_m[0]), 0.5 * (p.y_m[1] - p.y_m[0]), 0.5 * (p.z_m - floor_z))
-            centre = (0.5 * (p.x_m[0] + p.x_m[1]), 0.5 * (p.y_m[0] + p.y_m[1]), p.z_m - half[2])
-            ground.append(_box(client, half, centre, (0, 0, 0, 1), COLOURS["ground"], friction))
-    for r in terrain.ramps:
-        half, centre, quat = ramp_box_pose(r)
-        ground.append(_box(client, half, centre, quat, COLOURS["ramp"], friction))
-    for o in terrain.overhangs:
-        half = tuple(0.5 * (v[1] - v[0]) for v in (o.x_m, o.y_m, o.z_m))
-        centre = tuple(0.5 * (v[0] + v[1]) for v in (o.x_m, o.y_m, o.z_m))
-        overhangs.append(_box(client, half, centre, (0, 0, 0, 1), COLOURS["overhang"], friction))
-    return World(frozenset(ground), frozenset(overhangs), floor_z)
+    for b in terrain_boxes(terrain):
+        body = _box(client, b.half_extents_m, b.centre_m, b.quat_xyzw, b.colour, friction)
+        (overhangs if b.kind == "overhang" else ground).append(body)
+    return World(frozenset(ground), frozenset(overhangs), floor_height_m(terrain))
 
 
 def ground_height_m(terrain: Terrain, x_m: float, y_m: float) -> float | None:

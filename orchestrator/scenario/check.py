@@ -14,7 +14,8 @@ from typing import Any
 from ismpc.orchestrator.scenario.keys import (SCENARIO, Boolean, Integer, Interval, Kind, ListOf, Number, String,
                             Table, Vector3)
 from ismpc.orchestrator.scenario.types import Problem
-from ismpc.orchestrator.scenario.yaml_tree import Invalid, Node, Origin, describe
+from ismpc.orchestrator.scenario.timing import timing_problems
+from ismpc.orchestrator.scenario.yaml_tree import Invalid, Node, Origin, describe, format_key_path
 
 BAD = object()   # a value that failed its check (already reported)
 _OVERLAP_EPS_M = 1e-9
@@ -176,6 +177,7 @@ def check_document(root: Node) -> tuple[dict[str, Any], list[Problem]]:
     _check_command_times(root, values, checker)
     _check_patch_overlaps(root, values, checker)
     _check_mpc(root, values, checker)
+    _check_timing(root, values, checker)
     return values, checker.problems
 
 
@@ -240,6 +242,20 @@ def _check_mpc(root: Node, values: dict, checker: _Checker) -> None:
         robot_mpc_params(values["robot"]).with_overrides(overrides)
     except Exception as exc:   # any rejection by MpcParams is a problem of the file, not a crash
         checker.report(node_at(root, ["mpc"]).origin, "mpc", str(exc))
+
+
+def _check_timing(root: Node, values: dict, checker: _Checker) -> None:
+    """Control period and pushes in whole physics steps (scenario/timing.py)."""
+    if any(p.key_path.startswith(("mpc", "plant", "pushes")) for p in checker.problems):
+        return
+
+    def robot_delta_s(robot: str) -> float | None:
+        try:
+            return robot_mpc_params(robot).delta_s
+        except Exception:   # unknown robot: reported by the key table
+            return None
+    for tokens, message in timing_problems(values, robot_delta_s):
+        checker.report(node_at(root, tokens).origin, format_key_path(tokens), message)
 
 
 def robot_mpc_params(robot: str):

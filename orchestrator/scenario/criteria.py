@@ -187,7 +187,19 @@ def evaluate_criteria(criteria: Criteria, record: RunRecord) -> dict[str, Criter
             kept, criteria.max_com_height_error_m)
     if criteria.max_speed_error_mps is not None:
         results["max_speed_error_mps"] = _max_speed_error(kept, criteria.max_speed_error_mps)
+    if criteria.min_airborne_fraction is not None:
+        results["min_airborne_fraction"] = _min_airborne_fraction(kept, criteria.min_airborne_fraction)
     return results
+
+
+def _min_airborne_fraction(record: RunRecord, limit: float) -> CriterionResult:
+    flights, airborne = flight_counts(record)
+    if airborne is None:
+        return CriterionResult(True, None, limit, "not measured: the plant has no contacts (model plant)")
+    if not flights:
+        return CriterionResult(False, None, limit, "no flight was planned")
+    value = airborne / flights
+    return CriterionResult(value >= limit, value, limit)
 
 
 def record_metrics(record: RunRecord) -> dict[str, float | str | None]:
@@ -199,6 +211,7 @@ def record_metrics(record: RunRecord) -> dict[str, float | str | None]:
         "sim_time_s": float(t[-1]) if len(t) else 0.0,
         "flights": flights,
         "flights_airborne": airborne,
+        "flights_airborne_fraction": airborne / flights if airborne is not None and flights else None,
         "flights_landed_early": flights_landed_early(flown),
         "progress_m": progress_m(record),
         "max_speed_mps": max_speed_mps(record),

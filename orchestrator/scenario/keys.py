@@ -162,6 +162,9 @@ CRITERIA = Table((
         default="not checked"),
     Key("max_speed_error_mps", POSITIVE, "mean |CoM x speed - commanded vx| over the last half "
         "of the run in m/s, > 0; only with `command`", default="not checked"),
+    Key("min_airborne_fraction", Number(minimum=0.0, maximum=1.0), "of the planned flights, the "
+        "share in which no sole touched the ground must be >= this, in [0, 1] (physics plant; "
+        "passes on the model plant, which has no contacts)", default="not checked"),
 ))
 PLANNER = Table((
     Key("alpha", POSITIVE, "alpha of the step timing law T = T_bar (alpha + v_bar) / (alpha + v), "
@@ -200,6 +203,19 @@ PLANT = Table((
         "base pitch fed to the kinematic controller in flights: the sole targets turn about the CoM "
         "against the base's pitch error, so that the soles land as planned in the world; 0: off",
         default="0"),
+    Key("mass_scale", POSITIVE, "every link's mass and inertia in the physics multiplied by this "
+        "(not the drives' rotor inertia), > 0; the controllers keep the URDF's (mpc.mass_kg): a "
+        "model error", default="1"),
+    Key("trunk_com_offset_m", Number(), "the trunk's centre of mass (the rigid body holding the "
+        "robot's torso_link) moved by this along its x axis (forward with the joints at zero) in "
+        "the physics, in m; the controllers keep the URDF's: a model error", default="0"),
+    Key("push_time_shift_s", Number(), "added to every push's t_s in s (a push then before 0 s "
+        "starts at 0 s; one after duration_s never comes)", default="0"),
+    Key("sensor_noise", Boolean(), "white noise on the sensors the state estimator reads (encoders, "
+        "IMU, ankle force/torque; standard deviations in docs/sensors.md), seeded by the scenario's "
+        "seed", default="false"),
+    Key("sensor_delay_ticks", Integer(minimum=0), "the sensor readings reach the state estimator "
+        "this many control periods late, >= 0", default="0"),
 ))
 
 # Descriptions and bounds of the MpcParams fields that may be overridden under `mpc`.

@@ -68,9 +68,15 @@ def _read_text(path: Path, file: str) -> tuple[str | None, list[Problem]]:
 
 
 def _check(text: str, file: str, overrides: Iterable[str]) -> tuple[dict[str, Any], list[Problem]]:
+    values, problems, _ = _check_tree(text, file, overrides)
+    return values, problems
+
+
+def _check_tree(text: str, file: str, overrides: Iterable[str]):
+    """(values, problems, located tree with the overrides applied)."""
     root, problems = parse_yaml(text, file)
     if root is None:
-        return {}, problems
+        return {}, problems, None
     for override in overrides:
         problem = apply_override(root, override)
         if problem is not None:
@@ -79,7 +85,7 @@ def _check(text: str, file: str, overrides: Iterable[str]) -> tuple[dict[str, An
     problems = problems + more
     # the file's problems by line first, then those of the --set overrides
     problems.sort(key=lambda p: (p.file != file, p.line if p.file == file and p.line else 0))
-    return values, problems
+    return values, problems, root
 
 
 def validate_text(text: str, file: str = "<string>",
@@ -93,6 +99,26 @@ def validate_file(path: str | Path, overrides: Iterable[str] = ()) -> list[Probl
     file = str(path)
     text, problems = _read_text(Path(path), file)
     return problems if text is None else validate_text(text, file, overrides)
+
+
+def check_file(path: str | Path, overrides: Iterable[str] = ()) -> tuple[list[Problem], list[Problem]]:
+    """(problems, warnings) of a scenario file. Warnings (scenario/reach.py: terrain the robot
+    cannot take, commands beyond its speed range) are looked for only in a valid file; a plan
+    that cannot be made at all (a listed footstep off the ground) is a problem."""
+    from ismpc.fmus.common.errors import IsmpcError
+    from ismpc.orchestrator.scenario.reach import scenario_warnings
+
+    file, path = str(path), Path(path)
+    text, problems = _read_text(path, file)
+    if text is None:
+        return problems, []
+    values, problems, root = _check_tree(text, file, overrides)
+    if problems:
+        return problems, []
+    try:
+        return [], scenario_warnings(_build(values, path.stem, path), root, file)
+    except IsmpcError as exc:
+        return [Problem(file, None, "", f"the scenario cannot run: {exc}")], []
 
 
 def parse_scenario(text: str, file: str = "<string>", overrides: Iterable[str] = (),

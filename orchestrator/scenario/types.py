@@ -63,6 +63,7 @@ class Criteria:
     no_overhang_contact: bool = False             # True: touching an overhang fails the run
     max_com_height_error_m: float | None = None   # max |plant CoM z - MPC reference z| <= this
     max_speed_error_mps: float | None = None      # mean |CoM vx - commanded vx|, last half <= this
+    min_airborne_fraction: float | None = None    # share of the flights with no sole on the ground >= this
 
 
 @dataclass(frozen=True)

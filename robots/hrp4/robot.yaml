@@ -23,6 +23,9 @@ initial_posture_deg:
 com_height_m: 0.760          # CoM above the soles in the stance (computed by urdf_gen)
 fall_base_height_m: 0.40     # waist frame below this height above the ground: fallen
 head_height_m: 1.445         # top of the head above the soles in the stance
+# Top commanded forward speed that ran 10 m without a fall in PyBullet (`ismpc sweep-speed`,
+# docs/speed.md); `ismpc validate` warns about commands beyond it.
+max_speed_mps: 2.7
 # Kinematics in a crouch (fmus/kinematics/crouch.py, toe_off.py). With the trunk upright the IK
 # reaches the CoM at the end of a 0.28 m-stride single support down to about h = 0.72 m; lower,
 # the stance ankle meets its -56.7 deg dorsiflexion limit: the chest (CHEST_P, up to +30 deg)
@@ -33,6 +36,22 @@ crouch:
   lean_full_m: 0.58
   lean_max_deg: 25.0
   heel_lift_below_m: 0.65
+# Drives (orchestrator/plant/actuators.py; figures and sources in robots/README.md). Stall torque:
+# the URDF effort limit. No-load speeds: the JVRC-1 model of AIST (an HRP-4-class robot) for the
+# legs; 8.9 rad/s (its hip roll/yaw figure) for the trunk, neck and arms. Damping, Coulomb
+# friction and reflected rotor inertia: this model's assumptions for brushless motors behind
+# harmonic drives of about 1:100-1:160 (see robots/README.md).
+actuators:
+  default: {no_load_speed_radps: 8.9, damping_Nmsprad: 0.5, friction_Nm: 1.0, rotor_inertia_kgm2: 0.05}
+  joints:
+    "*_HIP_Y": {no_load_speed_radps: 8.9, damping_Nmsprad: 1.0, friction_Nm: 1.5, rotor_inertia_kgm2: 0.10}
+    "*_HIP_R": {no_load_speed_radps: 8.9, damping_Nmsprad: 1.0, friction_Nm: 2.0, rotor_inertia_kgm2: 0.20}
+    "*_HIP_P": {no_load_speed_radps: 12.6, damping_Nmsprad: 1.0, friction_Nm: 2.0, rotor_inertia_kgm2: 0.20}
+    "*_KNEE_P": {no_load_speed_radps: 14.7, damping_Nmsprad: 1.0, friction_Nm: 2.0, rotor_inertia_kgm2: 0.20}
+    "*_ANKLE_P": {no_load_speed_radps: 14.2, damping_Nmsprad: 0.8, friction_Nm: 1.5, rotor_inertia_kgm2: 0.10}
+    "*_ANKLE_R": {no_load_speed_radps: 15.2, damping_Nmsprad: 0.8, friction_Nm: 1.5, rotor_inertia_kgm2: 0.10}
+    "CHEST_*": {damping_Nmsprad: 1.0, friction_Nm: 2.0, rotor_inertia_kgm2: 0.20}
+    "NECK_*": {damping_Nmsprad: 0.1, friction_Nm: 0.2, rotor_inertia_kgm2: 0.01}
 # IS-MPC parameters, paper section 7 (mass_kg is filled in from the URDF by load_robot).
 mpc:
   delta_s: 0.01

@@ -23,6 +23,14 @@ initial_posture_deg:
 com_height_m: 0.220          # CoM above the soles in the stance (computed by urdf_gen)
 fall_base_height_m: 0.12     # waist frame below this height above the ground: fallen
 head_height_m: 0.462         # top of the head above the soles in the stance
+# Drives (orchestrator/plant/actuators.py; figures and sources in robots/README.md): ROBOTIS
+# Dynamixel XM430-W350 at 12 V: stall torque 4.1 N m, no-load speed 46 rpm (4.8 rad/s); friction
+# 0.03 N m (MuJoCo Menagerie's identified OP3 figure); rotor inertia 0.009 kg m^2, an estimate (a
+# coreless rotor of about 7e-8 kg m^2 times the 353.5:1 gear ratio squared). Viscous damping
+# 0.1 N m s/rad: the motor's back-EMF is the torque-speed line already.
+actuators:
+  default: {stall_torque_Nm: 4.1, no_load_speed_radps: 4.8, damping_Nmsprad: 0.1, friction_Nm: 0.03,
+            rotor_inertia_kgm2: 0.009}
 # IS-MPC parameters, paper section 8 (mass_kg is filled in from the URDF by load_robot).
 mpc:
   delta_s: 0.025

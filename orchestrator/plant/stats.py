@@ -1,0 +1,71 @@
+"""Per-physics-step statistics of a PyBullet run, for judging it (never a controller input).
+
+- Drives: the highest |joint velocity| / no-load speed, |torque| / stall torque and driving
+  power (torque times velocity when both have one sign), each with the joint that set it.
+- Contact: of the physics steps in which the plan has a foot on the ground, the share in which
+  that foot carries no normal force (a chattering or lost contact), counted per foot.
+- The vertical ground force averaged over each control period (what a force sensor with its
+  filter gives), against which the MPC's f_z is compared.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ismpc.orchestrator.plant.actuators import Actuators
+
+
+class PlantStats:
+    """Accumulates over a run; the plant calls joint() and contact() once per physics step."""
+
+    def __init__(self, joints: tuple[str, ...], drives: Actuators | None, efforts_Nm: np.ndarray) -> None:
+        self.joints = joints
+        self.speed_limit = (drives.no_load_speed_radps if drives is not None
+                            else np.full(len(joints), math.inf))
+        self.stall_Nm = drives.stall_torque_Nm if drives is not None else np.asarray(efforts_Nm, float)
+        self.peak_speed_ratio = (0.0, "")
+        self.peak_torque_ratio = (0.0, "")
+        self.peak_power_W = (0.0, "")
+        self.supported_steps = 0          # physics steps x feet the plan has on the ground
+        self.zero_force_steps = 0         # of those, the ones without normal force
+        self._period_force_N = 0.0
+        self._period_steps = 0
+
+    def joint(self, velocities_radps: np.ndarray, torques_Nm: np.ndarray) -> None:
+        speed = np.abs(velocities_radps) / self.speed_limit
+        torque = np.abs(torques_Nm) / self.stall_Nm
+        power = np.where(velocities_radps * torques_Nm > 0.0, velocities_radps * torques_Nm, 0.0)
+        for name, values in (("peak_speed_ratio", speed), ("peak_torque_ratio", torque),
+                             ("peak_power_W", power)):
+            i = int(np.argmax(values))
+            if values[i] > getattr(self, name)[0]:
+                setattr(self, name, (float(values[i]), self.joints[i]))
+
+    def contact(self, left_N: float, right_N: float, planned: tuple[bool, bool] | None) -> None:
+        self._period_force_N += left_N + right_N
+        self._period_steps += 1
+        if planned is None:
+            return
+        for on_ground, force_N in zip(planned, (left_N, right_N)):
+            if on_ground:
+                self.supported_steps += 1
+                self.zero_force_steps += force_N <= 0.0
+
+    def period_force_N(self) -> float:
+        """The mean vertical ground force over the physics steps since the last call (N)."""
+        mean = self._period_force_N / self._period_steps if self._period_steps else 0.0
+        self._period_force_N, self._period_steps = 0.0, 0
+        return mean
+
+    def metrics(self) -> dict:
+        return {
+            "peak_joint_speed_ratio": self.peak_speed_ratio[0] if math.isfinite(self.peak_speed_ratio[0]) else None,
+            "peak_joint_speed_joint": self.peak_speed_ratio[1] or None,
+            "peak_joint_torque_ratio": self.peak_torque_ratio[0],
+            "peak_joint_torque_joint": self.peak_torque_ratio[1] or None,
+            "peak_joint_power_W": self.peak_power_W[0],
+            "peak_joint_power_joint": self.peak_power_W[1] or None,
+            "zero_force_support_fraction": (self.zero_force_steps / self.supported_steps
+                                            if self.supported_steps else None),
+        }
