@@ -8,6 +8,7 @@ import pytest
 
 from ismpc.orchestrator.plant.actuators import Actuators, actuators_from_spec
 from ismpc.orchestrator.plant.plant import PybulletPlant
+from ismpc.orchestrator.plant.measurement import PeriodContacts
 from ismpc.orchestrator.plant.stats import PlantStats
 from ismpc.robots import load_robot
 
@@ -72,11 +73,14 @@ def test_a_joint_driven_against_its_limits_keeps_its_speed_and_torque_speed_boun
 
 
 def test_stats_count_zero_force_support_and_average_the_force_over_a_period():
-    stats = PlantStats(("a",), None, np.array([1.0]))
+    stats, period = PlantStats(("a",), None, np.array([1.0])), PeriodContacts()
     for f in (100.0, 0.0, 300.0, 0.0):
         stats.contact(f, 0.0, (True, False))
+        period.add(f, 0.0, np.array([f * 0.1, 0.0, 0.0]))
     stats.contact(0.0, 0.0, (False, False))                # a flight: not counted
-    assert stats.period_force_N() == pytest.approx(80.0)   # (100 + 300) / 5 steps
+    period.add(0.0, 0.0, np.zeros(3))
+    assert sum(period.means()[:2]) == pytest.approx(80.0)   # (100 + 300) / 5 steps
+    assert period.means()[2] == pytest.approx([0.1, 0.0, 0.0])   # the CoP of the period
     assert stats.metrics()["zero_force_support_fraction"] == pytest.approx(0.5)
     stats.joint(np.array([2.0]), np.array([-3.0]))         # braking: no driving power
     assert stats.metrics()["peak_joint_power_W"] == 0.0

@@ -94,6 +94,11 @@ class Bus:
         """True when the last read_outputs of the component changed any value."""
         return self._changed[component]
 
+    def value(self, component: str, name: str) -> Any:
+        """One output of the component (float, int, bool), without building values()'s dict."""
+        t, i = self.index[component][name]
+        return _CAST[t](self.data[t][i].item())
+
     def values(self, component: str) -> dict[str, Any]:
         """name -> value (float, int, bool) of the component's segment."""
         out: dict[str, Any] = {}

@@ -185,9 +185,11 @@ class FmuChain:
     @property
     def terrain_stop(self) -> TerrainStop | None:
         """The planner FMU's terrain_stop outputs: why its plan stops short of the command."""
-        v = self.bus.values("planner")
-        return TerrainStop.from_code(v["terrain_stop"], v["terrain_stop_x_m"], v["terrain_stop_y_m"],
-                                     v["terrain_stop_value"], v["terrain_stop_limit"])
+        code = self.bus.value("planner", "terrain_stop")   # read every tick: one value, not all
+        if code == 0:
+            return None
+        return TerrainStop.from_code(code, *(self.bus.value("planner", f"terrain_stop_{n}")
+                                             for n in ("x_m", "y_m", "value", "limit")))
 
     def tick(self, t_s: float, com: ComState,
              swing_foot_xy: np.ndarray | None = None) -> tuple[MpcOutput, bool]:

@@ -217,8 +217,8 @@ class PybulletPlant:
             self._sole_contact |= sole
             if link is not None:
                 self._fall(f"link {body.link_names[link]} touched the ground")
-        self.period_force_N = stats.period_force_N()
         self._period = period if period.steps else None
+        self.period_force_N = sum(period.means()[:2]) if period.steps else 0.0
         self.foot_wrenches = wrenches if wrenches.steps else None
         self._check_base_height()
         if self.gui:     # pace a GUI run at real time

@@ -4,8 +4,6 @@
   power (torque times velocity when both have one sign), each with the joint that set it.
 - Contact: of the physics steps in which the plan has a foot on the ground, the share in which
   that foot carries no normal force (a chattering or lost contact), counted per foot.
-- The vertical ground force averaged over each control period (what a force sensor with its
-  filter gives), against which the MPC's f_z is compared.
 """
 from __future__ import annotations
 
@@ -29,8 +27,6 @@ class PlantStats:
         self.peak_power_W = (0.0, "")
         self.supported_steps = 0          # physics steps x feet the plan has on the ground
         self.zero_force_steps = 0         # of those, the ones without normal force
-        self._period_force_N = 0.0
-        self._period_steps = 0
 
     def joint(self, velocities_radps: np.ndarray, torques_Nm: np.ndarray) -> None:
         speed = np.abs(velocities_radps) / self.speed_limit
@@ -43,20 +39,12 @@ class PlantStats:
                 setattr(self, name, (float(values[i]), self.joints[i]))
 
     def contact(self, left_N: float, right_N: float, planned: tuple[bool, bool] | None) -> None:
-        self._period_force_N += left_N + right_N
-        self._period_steps += 1
         if planned is None:
             return
         for on_ground, force_N in zip(planned, (left_N, right_N)):
             if on_ground:
                 self.supported_steps += 1
                 self.zero_force_steps += force_N <= 0.0
-
-    def period_force_N(self) -> float:
-        """The mean vertical ground force over the physics steps since the last call (N)."""
-        mean = self._period_force_N / self._period_steps if self._period_steps else 0.0
-        self._period_force_N, self._period_steps = 0.0, 0
-        return mean
 
     def metrics(self) -> dict:
         return {
