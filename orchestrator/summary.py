@@ -52,6 +52,10 @@ METRICS: dict[str, str] = {
     "peak_joint_power_joint": "the joint that set peak_joint_power_W",
     "zero_force_support_fraction": "of the physics steps x feet that the plan has on the ground, the "
                                    "share without normal force (physics plant)",
+    "zero_force_walking_support_fraction": "zero_force_support_fraction over the supports of standing "
+                                           "and walking (every support but a running step's)",
+    "zero_force_running_support_fraction": "zero_force_support_fraction over the single supports of "
+                                           "running steps (a flight before and after)",
     "grf_tracking_rms_N": "RMS over the control periods of the normal ground force averaged over the "
                           "period minus the MPC's f_z, N (physics plant)",
     "estimator_com_error_rms_m": "RMS over the run of the distance between the estimated and the "

@@ -79,9 +79,13 @@ def test_stats_count_zero_force_support_and_average_the_force_over_a_period():
         period.add(f, 0.0, np.array([f * 0.1, 0.0, 0.0]))
     stats.contact(0.0, 0.0, (False, False))                # a flight: not counted
     period.add(0.0, 0.0, np.zeros(3))
+    for f in (0.0, 500.0, 600.0, 700.0):                    # a running stance: 1 of 4 without force
+        stats.contact(0.0, f, (False, True), running=True)
     assert sum(period.means()[:2]) == pytest.approx(80.0)   # (100 + 300) / 5 steps
     assert period.means()[2] == pytest.approx([0.1, 0.0, 0.0])   # the CoP of the period
-    assert stats.metrics()["zero_force_support_fraction"] == pytest.approx(0.5)
+    assert stats.metrics()["zero_force_support_fraction"] == pytest.approx(3 / 8)
+    assert stats.metrics()["zero_force_walking_support_fraction"] == pytest.approx(0.5)
+    assert stats.metrics()["zero_force_running_support_fraction"] == pytest.approx(0.25)
     stats.joint(np.array([2.0]), np.array([-3.0]))         # braking: no driving power
     assert stats.metrics()["peak_joint_power_W"] == 0.0
     stats.joint(np.array([2.0]), np.array([3.0]))

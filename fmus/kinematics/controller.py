@@ -8,9 +8,9 @@ with the mean yaw of the feet, the torso too except in a crouch, where the chest
 forward with the depth of the plan's reference CoM height (``crouch``); the joints are
 pulled toward the initial posture in the null space of the tasks, and a few IK
 iterations (``ik``) per tick give the joint targets. The rear foot lifts its heel
-before a step down or in a deep crouch (``toe_off``). On a plan that runs, the measured CoP
-shifts the CoM target (``stabiliser``) and the measured stance-sole yaw turns the targets back
-to the plan's heading (``heading``).
+before a step down or in a deep crouch (``toe_off``). From a plan's first running step on, the
+measured CoP shifts the CoM target (``stabiliser``); on a plan that runs, the measured
+stance-sole yaw turns the targets back to the plan's heading (``heading``).
 """
 from __future__ import annotations
 
@@ -387,12 +387,13 @@ class KinematicController:
                     com_mps: np.ndarray, feedback: SupportFeedback | None
                     ) -> tuple[np.ndarray, np.ndarray]:
         """The CoM reference (m, m/s) shifted by the running stabiliser's offset, which the
-        feedback drives on the supports of a plan that runs and which decays in its flights
-        (a walking plan leaves it at 0)."""
+        feedback drives on the supports from the plan's first running step on and which decays in
+        its flights (a walking plan, and the standing and walking before a run, leave it at 0)."""
         if self.stabiliser is None:
             return com_m, com_mps
-        # a plan that runs: every support (walking ones too: the stop after a run), never a flight
-        supported = plan_runs and schedule.phase in ("single", "double")
+        # every support from the first running step on (the stop after a run too), never a flight:
+        # before the run the robot stands and walks open loop (the feedback made its contact chatter)
+        supported = self.state.ran and schedule.phase in ("single", "double")
         used = feedback if supported else None
         dt = max(t_s - self.state.t_s, 0.0)
         before = self.state.com_offset_m

@@ -9,9 +9,9 @@ CoP error, both relative to the CoM (so the robot's drift from the MPC's world d
     d offset / dt = zmp_gain_per_s * ((p_meas - c_meas) - (p_mpc - c_mpc)) - offset / leak_s
 
 horizontally, limited to max_offset_m. A CoP behind the MPC's ZMP moves the CoM target back,
-whose deceleration pushes the real ZMP forward. The controller feeds it on every support of a
-plan that runs (the stop after the run too); in flights the offset only decays with leak_s, and
-a walking plan never sees it.
+whose deceleration pushes the real ZMP forward. The controller feeds it on every support from a
+plan's first running step on (the stop after the run too); in flights the offset only decays with
+leak_s, and a walking plan, or the standing and walking before a run, never sees it.
 """
 from __future__ import annotations
 

@@ -16,6 +16,7 @@ from ismpc.fmus.mpc import MpcOutput, VhipPlant
 from ismpc.fmus.mpc.model_plant import FALL_DISTANCE_M
 from ismpc.orchestrator.config import RunConfig
 from ismpc.orchestrator.estimation import Estimate, StateEstimator
+from ismpc.orchestrator.plant.mpc_state import is_running_stance
 from ismpc.orchestrator.plant.sensors import NOISE_STD, SensorChannel, SensorReadings, read_sensors
 from ismpc.orchestrator.plant.world import ground_height_m
 
@@ -165,7 +166,8 @@ class PybulletPhysicsPlant:
                                          PhaseInfo(out.phase, side, out.phase_time_left_s),
                                          self._feedback(out))
             self.joint_targets = self.kin_out.joint_positions_rad
-        self.sim.step(self.cfg.mpc.delta_s, self.joint_targets, planned_contact(out.support_side))
+        self.sim.step(self.cfg.mpc.delta_s, self.joint_targets, planned_contact(out.support_side),
+                      is_running_stance(out, chain.plan))
         self._grf_error_sq_N2.append((self.sim.period_force_N - out.f_z_N) ** 2)
         self._last = self.sim.measure()
         self.estimate = self.estimator.update(self._read_sensors())

@@ -156,7 +156,7 @@ class PybulletPlant:
         return steps
 
     def step(self, duration_s: float, joint_targets_rad: dict[str, float] | None = None,
-             planned_contact: tuple[bool, bool] | None = None) -> None:
+             planned_contact: tuple[bool, bool] | None = None, running_support: bool = False) -> None:
         """Move the joint position targets (rad; joints not named keep theirs) to joint_targets_rad
         over duration_s and hold them.
 
@@ -164,7 +164,9 @@ class PybulletPlant:
         over the physics steps of duration_s, the servo velocity target being the ramp's slope
         (rad/s): a controller updating at a lower rate than the physics then drives the joints
         smoothly instead of in jumps at each update. Without it they jump at once. A step()
-        without targets holds the last ones at zero velocity.
+        without targets holds the last ones at zero velocity. planned_contact: the plan's (left,
+        right) on the ground over the step, running_support: that support is a running step's
+        (both for the contact statistics only).
         """
         n_steps = self._steps(duration_s, "step duration_s")
         ramp = None
@@ -209,7 +211,7 @@ class PybulletPlant:
             stats.joint(self._joint_v, self._joint_tau)
             points = contact_points(bodyA=body.body_id)
             f_left, f_right, weighted = foot_forces_N(points, body, self.world)
-            stats.contact(f_left, f_right, planned_contact)
+            stats.contact(f_left, f_right, planned_contact, running_support)
             period.add(f_left, f_right, weighted)
             wrenches.add(points)
             link, overhang, sole = events_only(points, body, self.world)

@@ -83,9 +83,9 @@ arm_swing:
   left_joint: L_SHOULDER_P
   right_joint: R_SHOULDER_P
   gain_radpm: 0.8
-# Running stabiliser (fmus/kinematics/stabiliser.py): on the supports of a plan that runs the IK's
-# CoM target moves by an offset integrating the measured CoP's error from the MPC's ZMP (both
-# relative to their CoM), d offset/dt = zmp_gain_per_s * error - offset / leak_s, |offset| <= max.
+# Running stabiliser (fmus/kinematics/stabiliser.py): on the supports from a plan's first running
+# step on, the IK's CoM target moves by an offset integrating the measured CoP's error from the
+# MPC's ZMP (both relative to their CoM), d offset/dt = zmp_gain_per_s * error - offset / leak_s, |offset| <= max.
 run_stabiliser:
   zmp_gain_per_s: 2.0
   leak_s: 0.4
