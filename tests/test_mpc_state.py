@@ -14,11 +14,14 @@ def measured(contact: bool = False):
                            com_velocity_mps=np.array([0.7, 0.02, -0.1]), sole_contact=contact)
 
 
-def test_by_default_the_mpc_runs_on_its_own_model_but_on_running_stances():
-    for in_flight in (True, False):
-        s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=in_flight)
-        np.testing.assert_array_equal(s.position_m, PRED[0])
-        np.testing.assert_array_equal(s.velocity_mps, PRED[1])
+def test_by_default_the_mpc_runs_on_its_own_model_but_for_a_flights_lateral_velocity():
+    s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=False)
+    np.testing.assert_array_equal(s.position_m, PRED[0])
+    np.testing.assert_array_equal(s.velocity_mps, PRED[1])
+    # in a clean flight the measured lateral velocity becomes the MPC's (flight_com_vy_gain 1)
+    s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=True)
+    np.testing.assert_array_equal(s.position_m, PRED[0])
+    np.testing.assert_allclose(s.velocity_mps, [0.9, 0.02, -0.3])
 
 
 def test_on_a_running_stance_only_the_vertical_velocity_moves_toward_the_measurement():
@@ -30,7 +33,7 @@ def test_on_a_running_stance_only_the_vertical_velocity_moves_toward_the_measure
 
 
 def test_in_a_ballistic_flight_only_the_vertical_state_moves_toward_the_measurement():
-    s = mpc_com_state(PRED, measured(), PlantConfig(flight_com_z_gain=0.3), in_flight=True)
+    s = mpc_com_state(PRED, measured(), PlantConfig(flight_com_z_gain=0.3, flight_com_vy_gain=0.0), in_flight=True)
     np.testing.assert_allclose(s.position_m, [1.0, 0.1, 0.78 + 0.3 * 0.02])
     np.testing.assert_allclose(s.velocity_mps, [0.9, 0.0, -0.3 + 0.3 * 0.2])
 
@@ -61,9 +64,11 @@ def test_a_support_or_a_sole_touching_in_the_flight_leaves_the_prediction():
 
 
 def test_the_filter_gain_acts_on_every_axis_and_the_larger_gain_on_z_in_flight():
-    s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.5, flight_com_z_gain=0.2), in_flight=True)
+    s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.5, flight_com_z_gain=0.2,
+                                                    flight_com_vy_gain=0.0), in_flight=True)
     np.testing.assert_allclose(s.position_m, [0.95, 0.11, 0.79])
-    s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.1, flight_com_z_gain=1.0), in_flight=True)
+    s = mpc_com_state(PRED, measured(), PlantConfig(com_filter_gain=0.1, flight_com_z_gain=1.0,
+                                                    flight_com_vy_gain=0.0), in_flight=True)
     np.testing.assert_allclose(s.position_m, [0.99, 0.102, 0.80])
     np.testing.assert_allclose(s.velocity_mps, [0.88, 0.002, -0.1])
 

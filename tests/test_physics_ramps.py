@@ -53,8 +53,7 @@ RUN_RAMPS = RAMPS_4DEG.parent / "paper" / "run_ramps.yaml"
 
 @pytest.mark.xfail(strict=True, reason="run_ramps falls at 5.4-5.7 s in the drive-limited plant")
 def test_the_papers_8_deg_ramps_need_the_flight_attitude_feedback(tmp_path):
-    # run_ramps.yaml: no running stance vertical velocity feedback, the flight attitude feedback
-    # on. Without the latter the body pitches nose-up in the flight after the first up-ramp stance
+    # run_ramps.yaml on the robot's defaults: the flight attitude feedback on. Without the latter the body pitches nose-up in the flight after the first up-ramp stance
     # and the next sole lands on the ramp toe-up, heel first and early: the robot falls.
     passed = run_scenario(load_scenario(RUN_RAMPS), runs_dir=tmp_path / "on", plant="pybullet",
                           controllers="inprocess")

@@ -81,7 +81,6 @@ def test_with_pinned_footsteps_the_same_pushes_fell_the_robot(tmp_path):
     (QP-xy turns infeasible in the push's flight and falls back), while run_flat, the same plan and plant feedback
     without the pushes, passes pinned at all five: the pushes make the difference."""
     pinned = "mpc.footstep_adaptation=false"
-    gain = f"plant.flight_com_vy_gain={load_scenario(RUN_PUSH).plant['flight_com_vy_gain']}"
     for mu in FRICTIONS:
         pushed = run_scenario(load_scenario(RUN_PUSH, [f"plant.friction={mu}", pinned]),
                               runs_dir=tmp_path / "pushed" / str(mu), plant="pybullet", controllers="inprocess")
@@ -90,7 +89,7 @@ def test_with_pinned_footsteps_the_same_pushes_fell_the_robot(tmp_path):
         events = read_log(pushed.run_dir / "log.mcap", topics=["/events"])["/events"]
         fallbacks = [e["t_s"] for _, e in events if e["kind"] == "qp_fallback"]
         assert any(5.42 < t_s < 5.55 for t_s in fallbacks), (mu, fallbacks[:3])   # in the push's flight
-        free = run_scenario(load_scenario(RUN_FLAT, [f"plant.friction={mu}", pinned, gain]),
+        free = run_scenario(load_scenario(RUN_FLAT, [f"plant.friction={mu}", pinned]),
                             runs_dir=tmp_path / "free" / str(mu), plant="pybullet", controllers="inprocess")
         assert free.passed, (mu, free.summary["criteria"])
 

@@ -16,7 +16,8 @@ SCENARIOS_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 FILES = sorted(SCENARIOS_DIR.rglob("*.yaml"))
 PAPER = {"walk_variable_height": "7.1", "run_flat": "7.2", "run_push": "7.2",
          "stairs_walk_run": "7.3", "op3_experiment": "8", "run_ramps": "9.1"}
-RUNNING = {"run_flat", "run_push", "stairs_walk_run", "run_ramps", "hrp4_run_ramps_4deg"}
+RUNNING = {"run_flat", "run_push", "stairs_walk_run", "run_ramps", "hrp4_run_ramps_4deg", "hrp4_walk_to_run",
+           "hrp4_run_rising_command", "hrp4_run_turn", "hrp4_run_stop", "hrp4_run_footsteps"}
 OTHERS = ("hrp4_walk_flat", "hrp4_stairs", "hrp4_overhang", "hrp4_push_walk", "hrp4_turn",
           "op3_walk")
 

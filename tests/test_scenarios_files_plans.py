@@ -233,4 +233,6 @@ def test_only_the_running_files_plan_running_steps():
         s, _, plan = planned(stem)
         if any(f.mode == "run" for f in plan.footsteps if f.start_s <= s.duration_s):
             running.add(stem)
-    assert running == {"run_flat", "run_push", "stairs_walk_run", "run_ramps", "hrp4_run_ramps_4deg"}
+    assert running == {"run_flat", "run_push", "stairs_walk_run", "run_ramps", "hrp4_run_ramps_4deg",
+                       "hrp4_walk_to_run", "hrp4_run_rising_command", "hrp4_run_turn", "hrp4_run_stop",
+                       "hrp4_run_footsteps"}

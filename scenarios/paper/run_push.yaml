@@ -12,18 +12,18 @@
 # Each gives the 38 kg robot about 7.5 N s / 38 kg = 0.2 m/s sideways (and the first also
 # 0.13 m/s forward); the lateral kinematic box leaves +/-0.06 m of footstep adaptation.
 #
-# Why in a flight, and why plant.flight_com_vy_gain (measured in PyBullet, README "Physics"):
+# Why in a flight (measured in PyBullet, docs/physics.md):
 # the MPC integrates its own model, so it reacts to a push only through a measurement. A push
 # in a single support (tried at 5.15 s and 8.3 s) is absorbed by the stiff stance leg within
 # that stance: at the next flight the measured lateral velocity is again within 0.03 m/s of
 # the MPC's, so the MPC never sees it and pinned footsteps pass as well (5 of 5 frictions). In
-# a flight no stance leg can take the push: the robot lands with the velocity it gave, and
-# flight_com_vy_gain 1 sets the MPC's lateral velocity to the measured one on each flight tick
-# (clean: no force but gravity acts then). With it, at frictions 0.98-1.02, all five runs pass,
+# a flight no stance leg can take the push: the robot lands with the velocity it gave, and the
+# plant's flight_com_vy_gain (1 by default, not set here) sets the MPC's lateral velocity to the
+# measured one on each flight tick (clean: no force but gravity acts then). With it, at frictions 0.98-1.02, all five runs pass,
 # with --set mpc.footstep_adaptation=false all five fall (6.8-7.4 s: QP-xy turns infeasible in
-# the first push's flight and falls back), and run_flat with the same gain and pinned footsteps
-# passes all five: the pushes make the difference, as in the paper. Along x the same gain is not
-# set: the measured forward velocity of each flight differs from the MPC's by about 0.07 m/s, a
+# the first push's flight and falls back), and run_flat with pinned footsteps
+# passes all five: the pushes make the difference, as in the paper (measured before the plant
+# had drive limits and sensors; docs/physics.md has today's numbers). Along x the same gain is 0: the measured forward velocity of each flight differs from the MPC's by about 0.07 m/s, a
 # steady offset that pinned footsteps cannot follow (run_push pinned then falls before the
 # first push at 2 of 5 frictions). On the model plant the file passes, and fails without
 # adaptation.
@@ -76,9 +76,6 @@ planner:
   foot_distance_m: 0.18        # standing feet at +/-0.09 m, like the footsteps
 mpc:
   lateral_displacement_m: 0.18 # l of eq. (15) = the planned lateral stride
-
-plant:
-  flight_com_vy_gain: 1.0      # the MPC sees the lateral velocity a push gives in a flight (above)
 
 criteria:
   no_fall: true

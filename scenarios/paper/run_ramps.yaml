@@ -24,13 +24,10 @@
 #   ramp down   x in [4.7245, 5.5825]       -8 deg, z = 0.120584 -> 0
 #   floor       x > 5.5825 m                z = 0
 #
-# Plant feedbacks (README "Physics"): the running stance's vertical velocity feedback is off
-# (running_stance_vz_gain 0: with the default 0.6 the MPC's CoM follows the sagging servos down,
-# and the stance ankle meets its -56.7 deg dorsiflexion limit from mid-stance on the +8 deg
-# ramp); in flights the kinematic controller turns the sole targets against the measured base
-# pitch (flight_attitude_gain 1: the body pitching nose-up in the air after the up-ramp stance
-# otherwise lands the next sole toe-up, heel first and early on the ramp). At the frictions
-# 0.98-1.02 it then passes at 4 of 5 (without the attitude feedback at 1 of 5, with neither at 1).
+# The robot's defaults, nothing tuned here. In flights the kinematic controller turns the sole
+# targets against the measured base pitch (plant.flight_attitude_gain, 1 by default: the body
+# pitching nose-up in the air after the up-ramp stance otherwise lands the next sole toe-up,
+# heel first and early on the ramp).
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: walk, run over both ramps, decelerate back to walking, without a fall.
@@ -61,9 +58,6 @@ command:
   - {t_s: 0.0, vx_mps: 0.35}
   - {t_s: 4.0, vx_mps: 1.1}
   - {t_s: 9.2, vx_mps: 0.35}
-plant:
-  running_stance_vz_gain: 0.0
-  flight_attitude_gain: 1.0
 planner:
   alpha: 0.4
   T_bar_s: 0.7

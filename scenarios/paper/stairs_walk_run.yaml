@@ -26,15 +26,12 @@
 # only with the chest leaned forward (up to 25 deg, robots/hrp4/robot.yaml `crouch`) and the
 # rear heel lifted at the end of each crouched double support: upright and flat-footed, the
 # stance and rear ankles meet their -56.7 deg dorsiflexion limit.
-# In PyBullet (--controllers inprocess, friction 1) the robot walks up, over the top, down and
-# under the overhang to the switch at 16 s (no overhang contact) and runs to the end without a
-# fall: 19.63 m, every criterion met (README "Physics"); the heading correction
-# (robots/hrp4/robot.yaml heading_time_constant_s) keeps it on its line and on its plan: without
-# it the robot turned by 12 deg, drifted 0.9 m sideways and ran at 0.93 m/s. At frictions 0.98,
-# 0.99, 1.01, 1.02 it passes, falls at 13.2 s (walking, leaving the crouch), passes and falls at
-# 14.5 s (walking). This plan's running strides are long (0.49 m in 0.43 s steps with T_bar 0.9 s)
-# and run better with the MPC's vertical state open loop: with the default
-# running_stance_vz_gain 0.6 the runs at frictions 0.98, 1.0, 1.01 fall at 18.8, 19.2, 18.6 s.
+# In PyBullet with ideal drives and ground-truth state (--controllers inprocess, friction 1) the
+# robot walked up, over the top, down and under the overhang to the switch at 16 s and ran to the
+# end: 19.63 m, every criterion met; the heading correction (robots/hrp4/robot.yaml
+# heading_time_constant_s) kept it on its line (without it the robot turned by 12 deg, drifted
+# 0.9 m sideways and ran at 0.93 m/s). In the drive-limited plant on the state estimate it falls
+# at 5.82 s, on the stairs (the base below 0.4 m): README "Status", docs/physics.md.
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall, no_overhang_contact: stairs, crouch and walk-to-run transition without a fall,
@@ -71,9 +68,6 @@ planner:
   T_bar_s: 0.9
   L_bar_m: 0.3
   L_max_m: 0.35
-
-plant:
-  running_stance_vz_gain: 0.0   # see above
 
 criteria:
   no_fall: true
