@@ -1,4 +1,5 @@
-"""`ismpc build-fmus --out DIR`: write DIR/planner.fmu, DIR/mpc.fmu, DIR/kinematics.fmu (FMI 2.0 CS)."""
+"""`ismpc build-fmus --out DIR`: write DIR/planner.fmu, DIR/mpc.fmu, DIR/kinematics.fmu,
+DIR/estimator.fmu (FMI 2.0 CS)."""
 from __future__ import annotations
 
 import sys
@@ -8,7 +9,7 @@ from pathlib import Path
 def add_arguments(parser) -> None:
     parser.add_argument("--out", type=Path, default=Path("build/fmus"),
                         help="output folder (default: build/fmus)")
-    parser.add_argument("--only", choices=("planner", "mpc", "kinematics"), action="append",
+    parser.add_argument("--only", choices=("planner", "mpc", "kinematics", "estimator"), action="append",
                         help="build only this FMU (repeatable)")
     parser.add_argument("--no-cache", action="store_true",
                         help="build anew instead of copying the FMUs built before from the same "
@@ -21,7 +22,7 @@ def run(args) -> int:
     from ismpc.fmus.fmi.build import build_fmus, fmu_variables_markdown, host_requirements_markdown
     from ismpc.fmus.common.errors import IsmpcError
 
-    kinds = tuple(args.only) if args.only else ("planner", "mpc", "kinematics")
+    kinds = tuple(args.only) if args.only else ("planner", "mpc", "kinematics", "estimator")
     try:
         paths = build_fmus(args.out, kinds, cache=not args.no_cache)
     except IsmpcError as exc:

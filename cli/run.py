@@ -16,7 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--plant", choices=("pybullet", "model"), default="pybullet",
                         help="pybullet (physics, default) or model (the MPC's point-mass VH-IP model)")
     parser.add_argument("--controllers", choices=("fmu", "inprocess"), default="fmu",
-                        help="fmu (default): co-simulate planner.fmu, mpc.fmu and kinematics.fmu with "
+                        help="fmu (default): co-simulate planner.fmu, mpc.fmu, kinematics.fmu and estimator.fmu with "
                              "FMPy; inprocess: call the same cores directly (same trajectory, faster)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="override a scenario key after reading each file (value read as YAML)")

@@ -170,7 +170,9 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
             with native_stdout_to_stderr():   # PyBullet and the FMUs print at start-up
                 chain = make_chain(cfg, controllers, plant)
                 try:
-                    the_plant = make_plant(plant, cfg, chain.plan)
+                    # the FMU chain brings the physics plant its estimator (estimator.fmu)
+                    given = {} if chain.estimator is None else {"estimator": chain.estimator}
+                    the_plant = make_plant(plant, cfg, chain.plan, **given)
                 except BaseException:
                     chain.close()
                     raise

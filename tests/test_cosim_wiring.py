@@ -54,6 +54,24 @@ def test_the_chain_wiring_feeds_every_input_once():
     assert check_wiring(chain_wiring(kinematics=False), {k: FMUS[k] for k in ("planner", "mpc")}).links
 
 
+def test_the_estimator_is_wired_to_the_host_on_every_signal():
+    """With the estimator, every sensor input comes from a host port of its name and every
+    estimate output goes to one; a missing sensor port is named."""
+    from ismpc.fmus.fmi.estimator_io import INPUTS, OUTPUTS, VARIABLES as ESTIMATOR
+
+    fmus = {**FMUS, "estimator": ESTIMATOR}
+    links = {(l.source_component, l.source, l.target_component, l.target): l.type
+             for l in check_wiring(chain_wiring(estimator=True), fmus).links}
+    assert {(a, b) for a, _, b, _ in links if "estimator" in (a, b)} == {("host", "estimator"),
+                                                                          ("estimator", "host")}
+    assert sum(1 for a, _, b, _ in links if b == "estimator") == len(INPUTS)
+    assert sum(1 for a, _, b, _ in links if a == "estimator") == len(OUTPUTS)
+    assert links[("host", f"q_meas[{N_JOINTS - 1}]", "estimator", f"q_meas[{N_JOINTS - 1}]")] == "Real"
+    assert links[("estimator", "left_contact", "host", "left_contact")] == "Boolean"
+    text = _problems(_without(chain_wiring(estimator=True), "estimator.left_force_z_N"), fmus)
+    assert "estimator.left_force_z_N (Real input) is neither connected nor given a default" in text
+
+
 def test_a_missing_input_is_named():
     text = _problems(_without(chain_wiring(), "mpc.com_z_m"))
     assert "mpc.com_z_m (Real input) is neither connected nor given a default" in text

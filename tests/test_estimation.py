@@ -1,4 +1,4 @@
-"""The state estimator (orchestrator/estimation/): the leg kinematics' CoM and soles against
+"""The state estimator (fmus/estimator/): the leg kinematics' CoM and soles against
 PyBullet's, the CoM Kalman filter on a simulated pendulum and a forced mass, and the estimate
 the controllers read over 3 s of hrp4_walk_flat against the ground truth."""
 from __future__ import annotations
@@ -13,9 +13,9 @@ import pytest
 
 from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.mpc.params import GRAVITY_MPS2
-from ismpc.orchestrator.estimation import StateEstimator
-from ismpc.orchestrator.estimation.com_filter import ComFilter, pendulum_transition
-from ismpc.orchestrator.estimation.leg_kinematics import LegKinematics
+from ismpc.fmus.estimator import StateEstimator
+from ismpc.fmus.estimator.com_filter import ComFilter, pendulum_transition
+from ismpc.fmus.estimator.leg_kinematics import LegKinematics
 from ismpc.orchestrator.plant import PybulletPlant
 from ismpc.orchestrator.plant.sensors import read_sensors
 from ismpc.orchestrator.plant.world import ground_height_m

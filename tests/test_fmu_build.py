@@ -13,7 +13,7 @@ from ismpc.fmus.fmi.kinematics_io import JOINT_NAMES
 from ismpc.fmus.fmi.build import FMUS, fmu_variables_markdown, host_requirements_markdown, variable_table
 from test_fmu_support import built_fmus
 
-KINDS = ("planner", "mpc", "kinematics")
+KINDS = ("planner", "mpc", "kinematics", "estimator")
 
 
 @pytest.fixture(scope="session")
@@ -36,7 +36,7 @@ def test_model_description_is_complete(fmu_dir, kind):
     root, _ = _description(fmu_dir / f"{kind}.fmu")
     cs = root.find("CoSimulation")
     assert root.get("fmiVersion") == "2.0" and cs.get("needsExecutionTool") == "true"
-    # the MPC and the kinematics tick at their sampling time: a fixed communication step
+    # the MPC, the kinematics and the estimator tick at their sampling time: a fixed communication step
     assert cs.get("canHandleVariableCommunicationStepSize") == ("true" if kind == "planner" else "false")
     defined = {u.get("name") for u in root.find("UnitDefinitions")}
     scalars = list(root.iter("ScalarVariable"))
@@ -71,7 +71,7 @@ def test_each_fmu_carries_its_modules_under_its_own_name(fmu_dir):
             assert f"resources/{pkg}/robots/hrp4/hrp4.urdf" in names
             assert not any(n.endswith("fmu_adapter.py") for n in names)
         packages[kind] = pkg
-    assert len(set(packages.values())) == 3
+    assert len(set(packages.values())) == len(KINDS)
 
 
 def test_variables_markdown_collapses_indexed_rows_and_keeps_joint_names(fmu_dir):

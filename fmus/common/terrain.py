@@ -47,3 +47,13 @@ class Terrain:
     patches: tuple[Patch, ...] = field(default_factory=tuple)
     ramps: tuple[Ramp, ...] = field(default_factory=tuple)
     overhangs: tuple[Overhang, ...] = field(default_factory=tuple)
+
+
+def ground_height_m(terrain: Terrain, x_m: float, y_m: float) -> float | None:
+    """Height of the highest ground surface at (x, y); None where there is no ground."""
+    heights = [] if terrain.patches else [0.0]
+    heights += [p.z_m for p in terrain.patches
+                if p.x_m[0] <= x_m <= p.x_m[1] and p.y_m[0] <= y_m <= p.y_m[1]]
+    heights += [r.height_at_m(x_m) for r in terrain.ramps
+                if r.x_m[0] <= x_m <= r.x_m[1] and r.y_m[0] <= y_m <= r.y_m[1]]
+    return max(heights) if heights else None

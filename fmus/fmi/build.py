@@ -1,6 +1,6 @@
-"""Build the planner, MPC and kinematics FMUs (FMI 2.0 co-simulation, pythonfmu).
+"""Build the planner, MPC, kinematics and estimator FMUs (FMI 2.0 co-simulation, pythonfmu).
 
-build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu and kinematics.fmu.
+build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu, kinematics.fmu and estimator.fmu.
 Each FMU carries the ismpc modules it needs under a unique top-level name
 (ismpc.fmus.fmi.bundle), so that several FMUs share one interpreter safely and
 the host needs no ismpc installation; its modelDescription.xml is completed by
@@ -38,15 +38,20 @@ FMUS: dict[str, tuple[Bundle, str]] = {
                    _COMMON + ("fmus/mpc", "fmus/fmi/mpc_io.py", "fmus/fmi/jit_cache.py", "robots")),
             "ismpc.fmus.fmi.mpc_io:VARIABLES"),
     "kinematics": (Bundle("kinematics", "fmus/kinematics/fmu_adapter.py",
-                          _COMMON + ("fmus/kinematics", "fmus/fmi/kinematics_io.py",
+                          _COMMON + ("fmus/kinematics", "fmus/fmi/kinematics_io.py", "fmus/fmi/joints.py",
                                      "fmus/fmi/terrain_codec.py", "robots")),
                    "ismpc.fmus.fmi.kinematics_io:VARIABLES"),
+    "estimator": (Bundle("estimator", "fmus/estimator/fmu_adapter.py",
+                         _COMMON + ("fmus/estimator", "fmus/fmi/estimator_io.py", "fmus/fmi/joints.py",
+                                    "fmus/fmi/terrain_codec.py", "robots")),
+                  "ismpc.fmus.fmi.estimator_io:VARIABLES"),
 }
 # third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
 RUNTIME_PACKAGES = {
     "planner": ("numpy", "yaml"),
     "mpc": ("numpy", "scipy", "numba", "qpsolvers", "proxsuite", "yaml"),
     "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
+    "estimator": ("numpy", "pinocchio", "yaml"),
 }
 
 
@@ -155,7 +160,7 @@ def _build(kind: str, out_dir: Path) -> Path:
         try:
             fmu = Path(FmuBuilder.build_FMU(
                 slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg],
-                # the MPC and the kinematics step by their sampling time only
+                # the MPC, the kinematics and the estimator step by their sampling time only
                 canHandleVariableCommunicationStepSize=kind == "planner"))
             if kind in COMPILED:
                 _add_kernel_cache(fmu, staging / name)
@@ -173,9 +178,10 @@ def _build(kind: str, out_dir: Path) -> Path:
     return fmu
 
 
-def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics"),
+def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics", "estimator"),
                cache: bool = True) -> list[Path]:
-    """Build the FMUs into out_dir (planner.fmu, mpc.fmu, kinematics.fmu); returns their paths."""
+    """Build the FMUs into out_dir (planner.fmu, mpc.fmu, kinematics.fmu, estimator.fmu); returns
+    their paths."""
     return [build_fmu(kind, out_dir, cache) for kind in kinds]
 
 

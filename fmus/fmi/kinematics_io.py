@@ -3,9 +3,8 @@
 Pure data mapping (no FMI calls). Inputs carry the names of the MPC FMU's
 outputs (com_ref_*, next_footstep_*, phase, support_side, phase_time_left_s)
 and of the planner FMU's plan window (plan[i].*), so that the wiring is name to
-name. Joint outputs q[i], qd[i] follow the robot's URDF joint order; the FMU
-has room for the robot with the most joints, and each description names the
-joint of every robot.
+name. Joint outputs q[i], qd[i] follow the robot's URDF joint order
+(ismpc.fmus.fmi.joints).
 """
 from __future__ import annotations
 
@@ -13,6 +12,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ismpc.fmus.fmi.joints import JOINT_NAMES, N_JOINTS, joint_text
 from ismpc.fmus.fmi.plan_codec import N_PLAN, plan_variables
 from ismpc.fmus.fmi.terrain_codec import terrain_from_text
 from ismpc.fmus.fmi.variables import FmiVar, check_unique
@@ -21,8 +21,6 @@ from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import ROBOT_NAMES, load_robot
 
-JOINT_NAMES = {name: load_robot(name).joint_names for name in ROBOT_NAMES}
-N_JOINTS = max(len(j) for j in JOINT_NAMES.values())
 PHASES = ("single", "double", "flight")
 SUPPORTS = ("both", "left", "right", "none")
 _AXES = ("x", "y", "z")
@@ -30,11 +28,6 @@ _AXES = ("x", "y", "z")
 _POSE_FIELDS = (("x_m", "m", "x, world frame"), ("y_m", "m", "y, world frame"),
                 ("z_m", "m", "z (the ground under it)"), ("yaw_rad", "rad", "heading"),
                 ("slope_rad", "rad", "pitch of the ground under it, rising along +x"))
-
-
-def _joint_text(i: int) -> str:
-    return ", ".join(f"{robot} {names[i] if i < len(names) else '(unused)'}"
-                     for robot, names in JOINT_NAMES.items())
 
 
 PARAMETERS = (
@@ -113,9 +106,9 @@ INPUTS = (
 
 OUTPUTS = (
     FmiVar("joint_count", "Integer", "output", "number of valid q[i] / qd[i] for the robot"),
-    *(FmiVar(f"q[{i}]", "Real", "output", f"joint position target: {_joint_text(i)}", unit="rad")
+    *(FmiVar(f"q[{i}]", "Real", "output", f"joint position target: {joint_text(i)}", unit="rad")
       for i in range(N_JOINTS)),
-    *(FmiVar(f"qd[{i}]", "Real", "output", f"joint velocity feed-forward: {_joint_text(i)}",
+    *(FmiVar(f"qd[{i}]", "Real", "output", f"joint velocity feed-forward: {joint_text(i)}",
              unit="rad/s") for i in range(N_JOINTS)),
     *(FmiVar(f"{side}_sole_{a}_m", "Real", "output", f"{side} sole target given to the IK, {a}",
              unit="m") for side in ("left", "right") for a in _AXES),

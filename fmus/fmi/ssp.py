@@ -5,7 +5,9 @@ of a downstream one is connected (plan[i].* from the planner to the MPC and the
 kinematics; com_ref_*, next_footstep_*, phase, support_side, phase_time_left_s
 from the MPC to the kinematics). Parameter values (and start values of
 unconnected inputs) go into one inline parameter set per component. The fixed
-step of the Open Simulation Platform annotation is the MPC sampling time.
+step of the Open Simulation Platform annotation is the MPC sampling time. The
+estimator FMU is not in it: its inputs are the plant's sensors and its outputs
+reach the MPC and the kinematics through the host (ismpc.orchestrator.cosim.fmu_chain).
 """
 from __future__ import annotations
 

@@ -5,9 +5,8 @@ from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from typing import Any
 
+from ismpc.fmus.common.constants import GRAVITY_MPS2
 from ismpc.fmus.common.errors import ConfigError
-
-GRAVITY_MPS2 = 9.81
 
 
 @dataclass(frozen=True)

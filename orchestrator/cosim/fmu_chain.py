@@ -1,4 +1,5 @@
-"""The controller chain through its FMUs: planner.fmu -> mpc.fmu (-> kinematics.fmu), FMPy.
+"""The controller chain through its FMUs, FMPy: planner.fmu -> mpc.fmu (-> kinematics.fmu), and
+estimator.fmu for the physics plant.
 
 FmuChain has the interface of ismpc.orchestrator.cosim.inprocess_chain.InProcessChain, so the
 runner and the plants take either: tick(t_s, com, swing_foot_xy=None) ->
@@ -14,7 +15,17 @@ FMU per step. Every FMI status is checked: CosimError names the FMU, the call
 and the simulated time. How the planner's inputs reproduce the in-process
 replanning: ismpc.orchestrator.cosim.plan.
 
-fmu_dir None: the three FMUs are built once per process into a temporary folder.
+With the physics plant the chain also has estimator.fmu, the state estimator:
+`estimator` (FmuEstimator) is the plant's estimator, whose reset(readings,
+base) initialises the FMU on the plant's start readings and whose
+update(readings) steps it with each control period's sensor readings; its
+outputs are the Estimate the plant exposes, which feeds the MPC's CoM state and
+the kinematics' measured_* inputs (both through the host: the MPC's state
+blends the estimate with its own prediction, ismpc.orchestrator.plant.mpc_state).
+Its Estimate is the in-process StateEstimator's to the bit (the same core and
+the same doubles).
+
+fmu_dir None: the FMUs are built once per process into a temporary folder.
 
 Agreement with InProcessChain (same scenario, same plant): the CoM trajectory,
 ZMP, forces, phases, footsteps and the previewed part of the plan are the same
@@ -50,6 +61,7 @@ import numpy as np
 
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.common.plan import Plan
+from ismpc.fmus.estimator import Estimate, SensorReadings
 from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.mpc import ComState, MpcOutput
 from ismpc.fmus.planner.reach import TerrainStop
@@ -64,14 +76,14 @@ from ismpc.orchestrator.cosim.wiring import chain_wiring, check_wiring
 
 __all__ = ["CosimError", "FmuChain", "built_fmu_dir"]
 
-KINDS = ("planner", "mpc", "kinematics")
+KINDS = ("planner", "mpc", "kinematics", "estimator")
 _BUILT: dict[str, Path] = {}
 _EPS_S = 1e-9
 
 
 def built_fmu_dir() -> Path:
-    """A folder with planner.fmu, mpc.fmu and kinematics.fmu built from this ismpc, once per
-    process (removed at exit)."""
+    """A folder with planner.fmu, mpc.fmu, kinematics.fmu and estimator.fmu built from this ismpc,
+    once per process (removed at exit)."""
     if "dir" not in _BUILT:
         from ismpc.fmus.fmi.build import build_fmus
 
@@ -104,14 +116,59 @@ class MpcView:
     state: MpcCounters
 
 
+class FmuEstimator:
+    """The physics plant's state estimator through estimator.fmu: StateEstimator's reset() and
+    update(), each returning the Estimate of the FMU's outputs."""
+
+    def __init__(self, chain: "FmuChain") -> None:
+        self._chain = chain
+        self._t_s = 0.0
+        self.estimate: Estimate | None = None
+
+    def reset(self, readings: SensorReadings, base_position_m) -> Estimate:
+        """Initialise the FMU on the start readings, its base link origin at base_position_m."""
+        from ismpc.orchestrator.cosim.params import estimator_parameters
+
+        chain, fmu = self._chain, self._chain.fmus["estimator"]
+        fmu.set_values(estimator_parameters(chain.cfg, base_position_m))
+        fmu.setup(0.0)
+        fmu.enter_initialization()
+        self._write(readings)
+        fmu.exit_initialization()
+        return self._read()
+
+    def update(self, readings: SensorReadings) -> Estimate:
+        """Step the FMU over the control period the readings end."""
+        if self.estimate is None:
+            raise CosimError("FmuEstimator.update before reset(): reset it on the robot's feet")
+        self._write(readings)
+        self._chain.fmus["estimator"].do_step(self._t_s, self._chain.delta_s)
+        self._t_s = round(self._t_s + self._chain.delta_s, 9)
+        return self._read()
+
+    def _write(self, readings: SensorReadings) -> None:
+        from ismpc.fmus.fmi.estimator_io import readings_values
+
+        self._chain.bus.set_host(readings_values(readings))
+        self._chain.bus.write_inputs("estimator")
+
+    def _read(self) -> Estimate:
+        from ismpc.fmus.fmi.estimator_io import estimate_from_values
+
+        self._chain.bus.read_outputs("estimator")
+        self.estimate = estimate_from_values(self._chain.bus.values("estimator"))
+        return self.estimate
+
+
 class FmuChain:
-    """The planner, MPC and (with kinematics=True) kinematics FMUs, co-simulated.
+    """The planner, MPC and (with kinematics=True) kinematics and estimator FMUs, co-simulated.
 
     cfg: the resolved run (its settings must fit the FMUs' parameters, else ConfigError);
-    fmu_dir: folder with planner.fmu, mpc.fmu, kinematics.fmu (None: built once per process);
-    kinematics: load kinematics.fmu for joint_targets() (the physics plant); False for the
-    point-mass plant. The FMUs are instantiated, parameterised and initialised here; close()
-    frees them (or use the chain as a context manager).
+    fmu_dir: folder with the FMUs (None: built once per process); kinematics: load
+    kinematics.fmu for joint_targets() and estimator.fmu for `estimator` (the physics plant);
+    False for the point-mass plant (`estimator` is None). The planner, MPC and kinematics FMUs
+    are instantiated, parameterised and initialised here, the estimator FMU on the plant's start
+    readings (FmuEstimator.reset); close() frees them (or use the chain as a context manager).
     """
 
     def __init__(self, cfg: RunConfig, fmu_dir: str | Path | None = None,
@@ -121,6 +178,7 @@ class FmuChain:
         self.delta_s = float(cfg.mpc.delta_s)
         folder = built_fmu_dir() if fmu_dir is None else Path(fmu_dir)
         kinds = KINDS if kinematics else KINDS[:2]
+        self.estimator = FmuEstimator(self) if kinematics else None
         self.planner = PlannerView(cfg)
         self.mpc = MpcView(MpcCounters())
         self.landed = LandedFeet()
@@ -129,7 +187,7 @@ class FmuChain:
         try:
             for kind in kinds:
                 self.fmus[kind] = FmuInstance(kind, folder / f"{kind}.fmu")
-            table = chain_wiring(kinematics)
+            table = chain_wiring(kinematics, estimator=kinematics)
             wiring = check_wiring(table, {k: f.model_description for k, f in self.fmus.items()})
             self.bus = Bus(wiring, self.fmus, table.host_ports)
             self._initialise(wiring)
@@ -149,6 +207,8 @@ class FmuChain:
         for component, name, _, value in wiring.defaults:
             defaults.setdefault(component, {})[name] = value
         for kind, fmu in self.fmus.items():
+            if kind == "estimator":    # initialised on the plant's start readings (FmuEstimator)
+                continue
             if kind == "kinematics":   # it starts where the planner's first window starts
                 parameters[kind] = kinematics_parameters(self.cfg, self._read_plan())
             fmu.set_values(parameters[kind])

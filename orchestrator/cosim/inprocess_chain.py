@@ -98,6 +98,7 @@ class InProcessChain:
 
     def __init__(self, cfg: RunConfig) -> None:
         self.cfg = cfg
+        self.estimator = None   # the physics plant runs its in-process StateEstimator
         self.planner = PlannerStage(cfg)
         self.mpc = IsMpc(cfg.mpc)
         self._next_index: int | None = None

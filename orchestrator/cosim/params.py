@@ -1,4 +1,5 @@
-"""FMI parameters of the planner, MPC and kinematics FMUs from a resolved run configuration.
+"""FMI parameters of the planner, MPC, kinematics and estimator FMUs from a resolved run
+configuration.
 
 Each FMU rebuilds its core's parameters from its FMI parameters (the robot's
 defaults plus the overrides it exposes). check_fmu_parameters() rebuilds them
@@ -77,6 +78,22 @@ def kinematics_parameters(cfg: RunConfig, plan: Plan) -> dict[str, Any]:
                               "terrain": terrain_to_text(cfg.scenario.terrain),
                               "flight_attitude_gain": float(cfg.plant.flight_attitude_gain)}
     values.update(start_pose_values(feet["left"], feet["right"], (f0.x_m, f0.y_m, f0.z_m + f0.com_height_m)))
+    return values
+
+
+def estimator_parameters(cfg: RunConfig, base_position_m) -> dict[str, Any]:
+    """estimator.fmu parameters: those of the physics plant's in-process StateEstimator
+    (ismpc.orchestrator.plant.adapters.state_estimator), and the base link origin of the start
+    pose (m)."""
+    from ismpc.orchestrator.plant.adapters import estimator_force_noise_std_N
+
+    robot = cfg.robot
+    values: dict[str, Any] = {"robot": cfg.scenario.robot, "delta_s": float(cfg.mpc.delta_s),
+                              "foot_length_m": float(robot.foot_length_m),
+                              "foot_width_m": float(robot.foot_width_m),
+                              "force_noise_std_N": float(estimator_force_noise_std_N(cfg)),
+                              "terrain": terrain_to_text(cfg.scenario.terrain)}
+    values.update({f"start_base_{a}_m": float(base_position_m[i]) for i, a in enumerate("xyz")})
     return values
 
 

@@ -229,7 +229,7 @@ def check_wiring(table: WiringTable, model_descriptions: Mapping[str, Any]) -> C
     return CheckedWiring(tuple(links), tuple(defaults))
 
 
-# -- the controller chain: planner -> mpc -> kinematics -> plant ---------------------------------
+# -- the controller chain: planner -> mpc -> kinematics -> plant -> estimator ------------------
 
 def _real(name: str, text: str) -> Port:
     return Port(name, "Real", "output", text)
@@ -275,10 +275,12 @@ def _same_name(source: str, target: str, ports) -> list[Connection]:
                        f"{target}.{p.name if isinstance(p, Port) else p}") for p in ports]
 
 
-def chain_wiring(kinematics: bool = True) -> WiringTable:
+def chain_wiring(kinematics: bool = True, estimator: bool = False) -> WiringTable:
     """The wiring of the controller chain: host command and landed feet -> planner; plan window
     -> mpc (and kinematics); plant CoM and swing foot -> mpc; CoM reference, adapted next
-    footstep and phase mpc -> kinematics; joint targets kinematics -> host (the plant)."""
+    footstep and phase mpc -> kinematics; joint targets kinematics -> host (the plant); with
+    estimator, the plant's sensor readings host -> estimator and its estimate estimator -> host
+    (the host turns it into the MPC's CoM state and the kinematics' measured_* feedback)."""
     conns = [*_same_name(HOST, "planner", COMMAND_PORTS + FEET_PORTS), *_plan_connections("mpc"),
              *_same_name(HOST, "mpc", COM_PORTS + SWING_PORTS)]
     ports = COMMAND_PORTS + FEET_PORTS + COM_PORTS + SWING_PORTS
@@ -292,4 +294,18 @@ def chain_wiring(kinematics: bool = True) -> WiringTable:
         ports += FEEDBACK_PORTS + tuple(Port(f"q[{i}]", "Real", "input", "joint position target for the plant, rad")
                        for i in range(N_JOINTS))
         defaults["kinematics.use_next_footstep"] = True
+    if estimator:
+        ins, outs = estimator_ports()
+        conns += [*_same_name(HOST, "estimator", ins), *_same_name("estimator", HOST, outs)]
+        ports += ins + outs
     return WiringTable(tuple(conns), defaults, ports)
+
+
+def estimator_ports() -> tuple[tuple[Port, ...], tuple[Port, ...]]:
+    """The host's ports of the estimator: the plant's sensor readings (outputs, one per input of
+    estimator.fmu, same name) and the estimate (inputs, one per output)."""
+    from ismpc.fmus.fmi.estimator_io import INPUTS, OUTPUTS
+
+    return (tuple(Port(v.name, v.type, "output", f"plant sensors: {v.description}") for v in INPUTS),
+            tuple(Port(v.name, v.type, "input", f"estimate for the controllers: {v.description}")
+                  for v in OUTPUTS))

@@ -9,15 +9,15 @@ from functools import partial
 
 import numpy as np
 
+from ismpc.fmus.estimator import Estimate, SensorReadings, StateEstimator
 from ismpc.fmus.kinematics.attitude import base_pitch_rad
 from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.mpc import MpcOutput, VhipPlant
 from ismpc.fmus.mpc.model_plant import FALL_DISTANCE_M
 from ismpc.orchestrator.config import RunConfig
-from ismpc.orchestrator.estimation import Estimate, StateEstimator
 from ismpc.orchestrator.plant.mpc_state import is_running_stance
-from ismpc.orchestrator.plant.sensors import NOISE_STD, SensorChannel, SensorReadings, read_sensors
+from ismpc.orchestrator.plant.sensors import NOISE_STD, SensorChannel, read_sensors
 from ismpc.orchestrator.plant.world import ground_height_m
 
 
@@ -103,13 +103,16 @@ class PybulletPhysicsPlant:
     into joint position targets.
 
     After each step the sensors (plant/sensors.py: encoders, IMU, ankle force/torque, with the
-    scenario's noise and delay) feed the state estimator (orchestrator/estimation/): its
-    `estimate` is what the controllers read (the MPC's CoM state, the kinematics' feedback);
-    state() is the ground truth, for the log and the criteria."""
+    scenario's noise and delay) feed the state estimator: `estimator`, an object with
+    reset(readings, base_position_m) and update(readings) returning an Estimate (the chain's:
+    estimator.fmu through FmuChain.estimator; None: the in-process StateEstimator of
+    state_estimator(cfg), the same core). Its `estimate` is what the controllers read (the MPC's
+    CoM state, the kinematics' feedback); state() is the ground truth, for the log and the
+    criteria."""
 
     kind = "pybullet"
 
-    def __init__(self, cfg: RunConfig, plan) -> None:
+    def __init__(self, cfg: RunConfig, plan, estimator=None) -> None:
         from ismpc.orchestrator.plant.plant import PybulletPlant
 
         self.cfg = cfg
@@ -136,10 +139,7 @@ class PybulletPhysicsPlant:
         self.t_s = 0.0
         self._grf_error_sq_N2: list[float] = []
         self.sensors = SensorChannel(p.sensor_noise, p.sensor_delay_ticks, cfg.scenario.seed)
-        self.estimator = StateEstimator(robot.urdf_path, robot.left_sole_frame, robot.right_sole_frame,
-                                        robot.joint_names, cfg.mpc.delta_s, robot.foot_length_m,
-                                        robot.foot_width_m, NOISE_STD["force_N"] if p.sensor_noise else 0.0,
-                                        ground_height_m=partial(ground_height_m, cfg.scenario.terrain))
+        self.estimator = state_estimator(cfg) if estimator is None else estimator
         self._base_velocity_mps = None
         self.estimate: Estimate = self.estimator.reset(self._read_sensors(), base[:3])
         self._estimate_errors: list[tuple[float, float]] = []   # |CoM error| m, |CoM velocity error| m/s
@@ -217,5 +217,23 @@ def planned_contact(support_side: str) -> tuple[bool, bool]:
     return (support_side in ("left", "both"), support_side in ("right", "both"))
 
 
-def make_plant(kind: str, cfg: RunConfig, plan):
-    return {"model": ModelPlant, "pybullet": PybulletPhysicsPlant}[kind](cfg, plan)
+def estimator_force_noise_std_N(cfg: RunConfig) -> float:
+    """The force sensors' noise the state estimator assumes: the plant's, when it adds noise."""
+    return NOISE_STD["force_N"] if cfg.plant.sensor_noise else 0.0
+
+
+def state_estimator(cfg: RunConfig) -> StateEstimator:
+    """The in-process state estimator of the physics plant of cfg (its robot, control period,
+    sensor noise and terrain)."""
+    robot = cfg.robot
+    return StateEstimator(robot.urdf_path, robot.left_sole_frame, robot.right_sole_frame,
+                          robot.joint_names, cfg.mpc.delta_s, robot.foot_length_m,
+                          robot.foot_width_m, estimator_force_noise_std_N(cfg),
+                          ground_height_m=partial(ground_height_m, cfg.scenario.terrain))
+
+
+def make_plant(kind: str, cfg: RunConfig, plan, estimator=None):
+    """The plant of kind ("model" or "pybullet"); estimator: the physics plant's state estimator
+    (None: the in-process one; the point mass has none)."""
+    plant = {"model": ModelPlant, "pybullet": PybulletPhysicsPlant}[kind]
+    return plant(cfg, plan, estimator) if plant is PybulletPhysicsPlant else plant(cfg, plan)

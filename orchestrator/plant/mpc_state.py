@@ -53,7 +53,7 @@ def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: Pla
 
 def controller_measurement(plant, plant_state):
     """What the controllers read of the plant for mpc_com_state: a PyBullet plant's state estimate
-    (its sensors through orchestrator/estimation/), never its ground truth; a plant without an
+    (its sensors through the state estimator, ismpc.fmus.estimator), never its ground truth; a plant without an
     estimator (the point-mass model) is its state."""
     estimate = getattr(plant, "estimate", None)
     return plant_state if estimate is None else estimate

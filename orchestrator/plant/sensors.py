@@ -30,12 +30,13 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
+from ismpc.fmus.common.constants import GRAVITY_MPS2
 from ismpc.fmus.common.errors import ConfigError
-from ismpc.fmus.mpc.params import GRAVITY_MPS2
+from ismpc.fmus.estimator.readings import SensorReadings
 from ismpc.orchestrator.plant.measurement import CONTACT_FORCE_MIN_N, frozen
 
 SIDES = ("left", "right")
@@ -45,28 +46,6 @@ NOISE_STD = {"encoder_rad": 1e-4, "encoder_radps": 0.01, "orientation_rad": 0.00
 # indices into a PyBullet contact point tuple
 _BODY_B, _LINK_A, _POS_ON_B, _NORMAL_ON_B, _NORMAL_FORCE = 2, 3, 6, 7, 9
 _FRICTION_1, _DIR_1, _FRICTION_2, _DIR_2 = 10, 11, 12, 13
-
-
-@dataclass(frozen=True)
-class SensorReadings:
-    """The sensors at t_s. Arrays are read-only numpy arrays."""
-
-    t_s: float
-    joint_positions_rad: np.ndarray           # encoders, spec.joint_names order
-    joint_velocities_radps: np.ndarray
-    imu_orientation_quat_xyzw: np.ndarray     # base link frame in the world
-    imu_angular_velocity_radps: np.ndarray    # base frame
-    imu_specific_force_mps2: np.ndarray       # base frame: acceleration - gravity (+g up at rest)
-    left_force_N: np.ndarray                  # ground on the left foot, sole frame, period mean
-    right_force_N: np.ndarray
-    left_cop_m: np.ndarray                    # (x, y) on the left sole, sole frame; NaN without force
-    right_cop_m: np.ndarray
-
-    def force_N(self, side: str) -> np.ndarray:
-        return self.left_force_N if side == "left" else self.right_force_N
-
-    def cop_m(self, side: str) -> np.ndarray:
-        return self.left_cop_m if side == "left" else self.right_cop_m
 
 
 class FootWrenches:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ismpc.fmus.common.terrain import Terrain
+from ismpc.fmus.common.terrain import Terrain, ground_height_m  # noqa: F401 (the plant and video use it from here)
 
 RAMP_THICKNESS_M = 0.05   # thin, so a ramp box's ends stick out at most 0.05 sin(slope) below it
 FLOOR_DEPTH_M = 0.5       # patch boxes reach this far below the lowest surface
@@ -111,13 +111,3 @@ def build_world(client, terrain: Terrain, friction: float) -> World:
         body = _box(client, b.half_extents_m, b.centre_m, b.quat_xyzw, b.colour, friction)
         (overhangs if b.kind == "overhang" else ground).append(body)
     return World(frozenset(ground), frozenset(overhangs), floor_height_m(terrain))
-
-
-def ground_height_m(terrain: Terrain, x_m: float, y_m: float) -> float | None:
-    """Height of the highest ground surface at (x, y); None where there is no ground."""
-    heights = [] if terrain.patches else [0.0]
-    heights += [p.z_m for p in terrain.patches
-                if p.x_m[0] <= x_m <= p.x_m[1] and p.y_m[0] <= y_m <= p.y_m[1]]
-    heights += [r.height_at_m(x_m) for r in terrain.ramps
-                if r.x_m[0] <= x_m <= r.x_m[1] and r.y_m[0] <= y_m <= r.y_m[1]]
-    return max(heights) if heights else None

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from ismpc.fmus.mpc.params import GRAVITY_MPS2
+from ismpc.fmus.common.constants import GRAVITY_MPS2
 
 # process noise (x, y, z) of each horizontal model, m/s^2 (the vertical is Newton's in both)
 ACCEL_STD_MPS2 = {"pendulum": (3.0, 3.0, 0.1), "force": (0.1, 0.1, 0.1)}

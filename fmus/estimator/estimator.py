@@ -1,6 +1,6 @@
 """The estimator: SensorReadings in, what the controllers read (an Estimate) out.
 
-Each control period, from the readings of its end (orchestrator/plant/sensors.py):
+Each control period, from the readings of its end (SensorReadings, readings.py):
 
 1. forward kinematics from the IMU orientation and the encoders: the soles' rotations, which
    turn each ankle force/torque sensor's force and centre of pressure into the world;
@@ -32,12 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ismpc.fmus.common.errors import ConfigError
-from ismpc.fmus.mpc.params import GRAVITY_MPS2
-from ismpc.orchestrator.estimation import com_filter
-from ismpc.orchestrator.estimation.com_filter import ComFilter
-from ismpc.orchestrator.estimation.leg_kinematics import SIDES, LegKinematics
+from ismpc.fmus.common.constants import GRAVITY_MPS2
+from ismpc.fmus.estimator import com_filter
+from ismpc.fmus.estimator.com_filter import ComFilter
+from ismpc.fmus.estimator.leg_kinematics import SIDES, LegKinematics
 
-CONTACT_FORCE_MIN_N = 1e-6      # the plant's contact threshold (orchestrator/plant/measurement.py)
+CONTACT_FORCE_MIN_N = 1e-6      # the PyBullet plant's contact threshold
 LOAD_FRACTION = 0.05            # a foot bears load above this fraction of the robot's weight
 WEIGH_S = 0.5                   # the robot weighs itself on its sensors over its first WEIGH_S, from rest
 NAN3 = (float("nan"),) * 3

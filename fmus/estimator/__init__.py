@@ -1,0 +1,19 @@
+"""The state estimator: what the controllers read of the robot, from its sensors alone.
+
+readings.py: SensorReadings, one control period's encoders, waist IMU and ankle force/torque
+sensors (the estimator's input); leg_kinematics.py: the base position, sole poses and whole-body
+CoM from the IMU orientation, the joint encoders and the feet bearing load (not slipping,
+resting on the terrain map); com_filter.py: a Kalman filter per axis on the CoM state (Newton's
+law with the measured ground force, or the VH-IP with the measured CoP, horizontally; the
+measured vertical force vertically); estimator.py: both over one period's SensorReadings,
+giving an Estimate; fmu_adapter.py: the estimator.fmu slave (variables:
+ismpc.fmus.fmi.estimator_io).
+
+May import numpy, pinocchio and ismpc.fmus.common only (the fmu_adapter also ismpc.fmus.fmi and
+pythonfmu). Nothing here imports PyBullet or the orchestrator: the readings and the terrain map
+come in as arguments.
+"""
+from ismpc.fmus.estimator.estimator import Estimate, StateEstimator
+from ismpc.fmus.estimator.readings import SensorReadings
+
+__all__ = ["Estimate", "SensorReadings", "StateEstimator"]
