@@ -118,14 +118,18 @@ def test_the_kalman_filter_on_a_lip_converges_to_the_true_state():
 
 def test_the_kalman_filter_on_a_lip_rejects_measurement_noise():
     height, mass, noise = 0.76, 38.0, 0.002
-    filt = ComFilter(STEP_S, mass, (0.02, -0.01, height), (0.1, -0.05, 0.0), horizontal="pendulum")
-    truth, est, measured = _lip_run(filt, height, mass, 5.0, noise, np.random.default_rng(3))
-    after = slice(int(1.0 / STEP_S), None)
-    measurement_error = np.std(measured[after] - truth[after, :, 0], axis=0)
-    filter_error = np.std(est[after, :, 0] - truth[after, :, 0], axis=0)
-    assert np.all(measurement_error == pytest.approx(noise, rel=0.1))
-    assert np.all(filter_error < 0.7 * measurement_error), (filter_error, measurement_error)
-    assert np.all(np.std(est[after, :, 1] - truth[after, :, 1], axis=0) < 0.05)
+    # the two-state filter (the default) rejects 30 % of the noise or more; with the disturbance
+    # state it trusts the measurement more, and still rejects 20 %
+    for disturbance, share in ((0.0, 0.7), (5.0, 0.8)):
+        filt = ComFilter(STEP_S, mass, (0.02, -0.01, height), (0.1, -0.05, 0.0), horizontal="pendulum",
+                         disturbance_std_mps2=disturbance)
+        truth, est, measured = _lip_run(filt, height, mass, 5.0, noise, np.random.default_rng(3))
+        after = slice(int(1.0 / STEP_S), None)
+        measurement_error = np.std(measured[after] - truth[after, :, 0], axis=0)
+        filter_error = np.std(est[after, :, 0] - truth[after, :, 0], axis=0)
+        assert np.all(measurement_error == pytest.approx(noise, rel=0.1))
+        assert np.all(filter_error < share * measurement_error), (disturbance, filter_error, measurement_error)
+        assert np.all(np.std(est[after, :, 1] - truth[after, :, 1], axis=0) < 0.05)
 
 
 def test_the_force_model_integrates_newtons_law():
@@ -207,3 +211,23 @@ def test_the_controllers_read_the_estimate_not_the_truth():
     finally:
         plant.close()
         chain.close()
+
+
+def test_the_filter_tracks_an_unmeasured_push_and_forgets_it_in_a_flight():
+    # a 2.6 m/s^2 sideways push (100 N on 38 kg) that no force sensor sees: the kinematic CoM
+    # tells it; with the disturbance state the velocity follows within a few periods, without
+    # it the force model holds the measured forces' velocity (0)
+    mass, period, accel = 38.0, 0.01, 2.6
+    weight = np.array([0.0, 0.0, mass * 9.81])
+    tracked = ComFilter(period, mass, (0.0, 0.0, 0.7), horizontal="force", disturbance_std_mps2=5.0)
+    blind = ComFilter(period, mass, (0.0, 0.0, 0.7), horizontal="force", disturbance_std_mps2=0.0)
+    for k in range(1, 11):   # 0.1 s of push
+        true_y = 0.5 * accel * (k * period) ** 2
+        for filt in (tracked, blind):
+            filt.predict(np.zeros(3), weight)
+            filt.update(np.array([0.0, true_y, 0.7]))
+    assert tracked.velocity_mps[1] == pytest.approx(accel * 0.1, abs=0.05)
+    assert blind.velocity_mps[1] < 0.5 * accel * 0.1
+    assert tracked.axes[1].state[2] > 1.0                # the disturbance acceleration, m/s^2
+    tracked.predict(None, np.zeros(3))                   # a flight: ballistic, the disturbance gone
+    assert tracked.axes[1].state[2] == 0.0 and tracked.axes[1].cov[2, 2] == 0.0

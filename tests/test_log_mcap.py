@@ -6,6 +6,7 @@ import math
 import os
 import signal
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -199,8 +200,10 @@ def test_signal_during_a_write_waits_for_the_write(tmp_path):
 
             def add_and_get_interrupted(**kwargs):
                 os.kill(os.getpid(), signal.SIGINT)
-                for _ in range(1000):  # bytecodes run here: the handler has had its chance
+                deadline = time.monotonic() + 10.0   # the handler runs between bytecodes, soon
+                while log._pending is None and time.monotonic() < deadline:
                     pass
+                assert log._pending == signal.SIGINT   # held back, not acted on inside the write
                 real_add(**kwargs)
             log._writer.add_message = add_and_get_interrupted
             log.write("/events", 0.25, {"kind": "push", "detail": "during write"})

@@ -1,4 +1,4 @@
-"""A Kalman filter on the CoM state (position, velocity) of each axis.
+"""A Kalman filter on the CoM state (position, velocity; horizontally a disturbance too) of each axis.
 
 Each axis follows x'' = lambda x + u over one control period, with lambda and u constant in it,
 from the ankle force/torque sensors' period means (centre of pressure p, total ground force f):
@@ -12,6 +12,14 @@ from the ankle force/torque sensors' period means (centre of pressure p, total g
     the CoM's acceleration itself (docs/sensors.md);
   in a flight (no force) the velocity is constant in both;
 - vertically lambda = 0 and u = f_z / m - g: Newton's law (-g in a flight, ballistic).
+
+Horizontally the state also carries a disturbance acceleration d (x'' = lambda x + u + d), a
+random walk: what the ankle sensors cannot measure, an external force on the body (a push). The
+kinematic CoM's position tells it on the ground: with DISTURBANCE_STD_MPS2 5 (0, off, by default),
+under a (0, 60, 0) N push on walking HRP-4 the lateral velocity estimate stays within 0.045 m/s
+of the truth, 0.14 m/s off without d (the force model then holds the velocity the feet's forces
+give). In a flight nothing measures a position,
+and no force but gravity acts: d is reset to 0 there.
 
 The discrete transition is exact for constant lambda >= 0 and u: with w = sqrt(lambda) and a
 period T, x(T) = x cosh wT + x' sinh(wT)/w + u (cosh wT - 1)/lambda and x'(T) = x w sinh wT +
@@ -33,6 +41,12 @@ from ismpc.fmus.common.constants import GRAVITY_MPS2
 ACCEL_STD_MPS2 = {"pendulum": (3.0, 3.0, 0.1), "force": (0.1, 0.1, 0.1)}
 HORIZONTAL_MODEL = "force"    # the default horizontal model
 POSITION_STD_M = 0.002        # measurement noise of the kinematic CoM
+# random walk of the horizontal disturbance acceleration (a push), m/s^2 per sqrt(s): 20 tracks
+# a push's velocity within 0.015 m/s but turns 2 mm of position noise into 0.07 m/s of velocity
+# noise; 5 tracks it within 0.045 m/s, with 0.03-0.04 m/s of noise. Off (0) by default: no
+# controller reads a walking robot's velocity yet (the MPC runs on its own model there), and on
+# the running bench 5 passed 22 of 28 runs against 24 of 28 off (docs/sensors.md)
+DISTURBANCE_STD_MPS2 = 0.0
 MAX_LAMBDA_1PS2 = 400.0       # lambda bound (a CoP level with the CoM would make it infinite)
 
 
@@ -51,24 +65,39 @@ def pendulum_transition(lambda_1ps2: float, period_s: float) -> tuple[np.ndarray
 
 
 class AxisKalman:
-    """The filter of one axis: state (position m, velocity m/s) and its covariance."""
+    """The filter of one axis: state (position m, velocity m/s, disturbance acceleration m/s^2)
+    and its covariance. The disturbance is what no sensor measures (a push: an external force
+    on the body, which the ankle sensors do not see), a random walk of disturbance_std_mps2 per
+    square root of a second; 0 leaves it at 0, the two-state filter."""
 
     def __init__(self, period_s: float, position_m: float, velocity_mps: float = 0.0,
-                 accel_std_mps2: float = 1.0, position_std_m: float = POSITION_STD_M) -> None:
+                 accel_std_mps2: float = 1.0, position_std_m: float = POSITION_STD_M,
+                 disturbance_std_mps2: float = 0.0) -> None:
         self.period_s = float(period_s)
-        self.state = np.array([float(position_m), float(velocity_mps)])
-        self.cov = np.diag([position_std_m ** 2, 0.01 ** 2])
+        self.state = np.array([float(position_m), float(velocity_mps), 0.0])
+        self.cov = np.diag([position_std_m ** 2, 0.01 ** 2, 0.0])
         t = self.period_s
-        self._q = accel_std_mps2 ** 2 * np.array([[t ** 4 / 4, t ** 3 / 2], [t ** 3 / 2, t ** 2]])
+        self._q = np.zeros((3, 3))
+        self._q[:2, :2] = accel_std_mps2 ** 2 * np.array([[t ** 4 / 4, t ** 3 / 2], [t ** 3 / 2, t ** 2]])
+        self._q[2, 2] = disturbance_std_mps2 ** 2 * t
         self._r = position_std_m ** 2
 
     def predict(self, lambda_1ps2: float, u_mps2: float) -> None:
-        f, g = pendulum_transition(lambda_1ps2, self.period_s)
-        self.state = f @ self.state + g * u_mps2
+        f2, g = pendulum_transition(lambda_1ps2, self.period_s)
+        f = np.eye(3)
+        f[:2, :2], f[:2, 2] = f2, g        # the disturbance acts as the input does
+        self.state = f @ self.state
+        self.state[:2] += g * u_mps2
         self.cov = f @ self.cov @ f.T + self._q
 
+    def forget_disturbance(self) -> None:
+        """The disturbance to 0, known exactly (a flight: no position is measured that would
+        tell it, and no force but gravity acts)."""
+        self.state[2] = 0.0
+        self.cov[2, :] = self.cov[:, 2] = 0.0
+
     def update(self, position_m: float) -> None:
-        """Fuse a position measurement (H = [1, 0])."""
+        """Fuse a position measurement (H = [1, 0, 0])."""
         innovation = position_m - self.state[0]
         s = self.cov[0, 0] + self._r
         gain = self.cov[:, 0] / s
@@ -78,20 +107,22 @@ class AxisKalman:
 
 
 class ComFilter:
-    """The three axes of the CoM state: x and y on the horizontal model (None: HORIZONTAL_MODEL),
-    z on the measured vertical force."""
+    """The three axes of the CoM state: x and y on the horizontal model (None: HORIZONTAL_MODEL)
+    with a disturbance acceleration each (disturbance_std_mps2; reset to 0 in a flight), z on the
+    measured vertical force."""
 
     def __init__(self, period_s: float, mass_kg: float, com_position_m, com_velocity_mps=(0.0, 0.0, 0.0),
                  accel_std_mps2: tuple[float, float, float] | None = None,
-                 position_std_m: float = POSITION_STD_M, horizontal: str | None = None) -> None:
+                 position_std_m: float = POSITION_STD_M, horizontal: str | None = None,
+                 disturbance_std_mps2: float = DISTURBANCE_STD_MPS2) -> None:
         horizontal = HORIZONTAL_MODEL if horizontal is None else horizontal
         if horizontal not in ACCEL_STD_MPS2:
             raise ValueError(f"horizontal must be one of {sorted(ACCEL_STD_MPS2)}, got {horizontal!r}")
         self.mass_kg = float(mass_kg)
         self.horizontal = horizontal
         stds = ACCEL_STD_MPS2[horizontal] if accel_std_mps2 is None else accel_std_mps2
-        self.axes = [AxisKalman(period_s, p, v, a, position_std_m)
-                     for p, v, a in zip(com_position_m, com_velocity_mps, stds)]
+        self.axes = [AxisKalman(period_s, p, v, a, position_std_m, disturbance_std_mps2 if i < 2 else 0.0)
+                     for i, (p, v, a) in enumerate(zip(com_position_m, com_velocity_mps, stds))]
 
     @property
     def position_m(self) -> np.ndarray:
@@ -119,15 +150,20 @@ class ComFilter:
 
     def predict(self, cop_m: np.ndarray | None, force_N) -> None:
         """Over one period (see _inputs)."""
+        airborne = not float(np.asarray(force_N, dtype=float)[2]) > 0.0
         for axis, (lam, u) in zip(self.axes, self._inputs(cop_m, force_N)):
+            if airborne:
+                axis.forget_disturbance()   # before the prediction (no d in it) and after (no growth)
             axis.predict(lam, u)
+            if airborne:
+                axis.forget_disturbance()
 
     def predicted_position_m(self, cop_m: np.ndarray | None, force_N) -> np.ndarray:
         """Where predict() would put the CoM, the filter left as it is."""
         out = []
         for axis, (lam, u) in zip(self.axes, self._inputs(cop_m, force_N)):
             f, g = pendulum_transition(lam, axis.period_s)
-            out.append(f[0] @ axis.state + g[0] * u)
+            out.append(f[0] @ axis.state[:2] + g[0] * (u + axis.state[2]))
         return np.array(out)
 
     def update(self, com_position_m: np.ndarray) -> None:
