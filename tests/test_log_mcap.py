@@ -194,20 +194,26 @@ def test_signal_handlers_are_restored_and_only_set_in_the_main_thread(tmp_path):
 def test_signal_during_a_write_waits_for_the_write(tmp_path):
     """A SIGINT arriving inside add_message is acted on after the message is complete."""
     path = tmp_path / "log.mcap"
-    with pytest.raises(KeyboardInterrupt):
-        with McapLog(path) as log:
-            real_add = log._writer.add_message
+    # Python's own SIGINT handler before the log opens (a background job inherits SIGINT ignored,
+    # which the log then honours: nothing would be raised)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with McapLog(path) as log:
+                real_add = log._writer.add_message
 
-            def add_and_get_interrupted(**kwargs):
-                os.kill(os.getpid(), signal.SIGINT)
-                deadline = time.monotonic() + 10.0   # the handler runs between bytecodes, soon
-                while log._pending is None and time.monotonic() < deadline:
-                    pass
-                assert log._pending == signal.SIGINT   # held back, not acted on inside the write
-                real_add(**kwargs)
-            log._writer.add_message = add_and_get_interrupted
-            log.write("/events", 0.25, {"kind": "push", "detail": "during write"})
-            pytest.fail("the held-back KeyboardInterrupt was not raised")
+                def add_and_get_interrupted(**kwargs):
+                    os.kill(os.getpid(), signal.SIGINT)
+                    deadline = time.monotonic() + 10.0   # the handler runs between bytecodes, soon
+                    while log._pending is None and time.monotonic() < deadline:
+                        pass
+                    assert log._pending == signal.SIGINT   # held back, not acted on inside the write
+                    real_add(**kwargs)
+                log._writer.add_message = add_and_get_interrupted
+                log.write("/events", 0.25, {"kind": "push", "detail": "during write"})
+                pytest.fail("the held-back KeyboardInterrupt was not raised")
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert read_log(path)["/events"] == [(0.25, {"t_s": 0.25, "kind": "push", "detail": "during write"})]
 
 

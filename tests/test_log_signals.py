@@ -40,9 +40,17 @@ except BaseException as exc:
 """
 
 
+def _default_signals() -> None:
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_DFL)
+
+
 def _run_child(path, stop: signal.Signals | None, raise_after: int = 0):
+    # the child starts as from an interactive shell: SIGINT and SIGTERM at their defaults (a
+    # batch shell's background job would hand it SIGINT ignored)
     child = subprocess.Popen([sys.executable, "-c", CHILD, str(path), str(raise_after)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=_default_signals)
     try:
         assert child.stdout.readline().strip() == "ready"
         if stop is not None:

@@ -33,8 +33,10 @@ def test_prefix_listed_footsteps_and_final_stand():
         assert (f.x_m, f.y_m, f.single_support_s, f.transition_s, f.mode) == \
             (spec.x_m, spec.y_m, spec.single_support_s, spec.transition_s, spec.mode)
         assert f.side == ("left" if f.y_m > 0 else "right") and f.z_m == 0.0
-    final = fs[-1]
-    assert (final.side, final.x_m, final.y_m, final.transition_s) == ("both", specs[-1].x_m, 0.0, 0.0)
+    # the final stand: the midpoint of the last two feet, where the plan leaves them
+    final, last, other = fs[-1], fs[-2], fs[-3]
+    assert (final.side, final.transition_s) == ("both", 0.0)
+    assert (final.x_m, final.y_m) == pytest.approx((0.5 * (last.x_m + other.x_m), 0.5 * (last.y_m + other.y_m)))
     assert final.start_s == pytest.approx(P.initial_double_support_s + 9 * 0.7)
 
 
@@ -47,8 +49,9 @@ def test_z_slope_and_region_from_the_terrain():
     r = fs[3].region
     assert (r.x_min_m, r.x_max_m) == pytest.approx((0.61, 0.79))
     assert fs[4].com_height_m == 0.75 and fs[2].com_height_m == P.com_height_m
-    # the final stand: right foot put down beside the last (left) one, both on the 0.2 m patch
-    assert fs[-1].z_m == pytest.approx(0.2) and fs[-1].y_m == pytest.approx(0.0)
+    # the final stand: between the last (left) foot on the 0.2 m patch and the right one on 0.1 m
+    assert fs[-1].z_m == pytest.approx(0.15) and fs[-1].y_m == pytest.approx(0.0)
+    assert fs[-1].x_m == pytest.approx(0.5 * (1.2 + 0.7))
 
     ramp = Terrain(ramps=(Ramp((1.0, 2.0), (-1.0, 1.0), 0.0, 8.0),))
     plan = explicit_plan([FootstepSpec(1.5, 0.09, 0.3, 0.15, "run")], StartFeet(), ramp, P)

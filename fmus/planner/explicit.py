@@ -9,8 +9,8 @@ starts on it. The plan is:
    listed footstep's timing and a walking step;
 3. the listed footsteps, sides alternating, positions, yaw, timing and mode as given, z, slope
    and region of eq. (14) from the terrain;
-4. a final stand: a stance at the midpoint of the last footstep and the other foot put down
-   beside it (foot_distance away), transition_s = 0; window() stretches it for ever.
+4. a final stand: a stance at the midpoint of the last footstep and the other foot's last one
+   (where the feet are), transition_s = 0; window() stretches it for ever.
 
 com_height_m, when a listed footstep gives none, is the default lowered under overhangs.
 """
@@ -27,7 +27,7 @@ from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.planner.com_height import com_heights_m
 from ismpc.fmus.planner.elevation import ElevationMap
 from ismpc.fmus.planner.params import PlannerParams
-from ismpc.fmus.planner.stance import StartFeet, centre_of_foot_m, foot_footstep, foot_of_centre_m, other_side, stance_footstep
+from ismpc.fmus.planner.stance import StartFeet, foot_footstep, other_side, stance_footstep
 
 
 @dataclass(frozen=True)
@@ -100,21 +100,23 @@ def explicit_plan(footstep_specs: Sequence[Any], start_feet: StartFeet, terrain:
             region=elevation.footstep_region(spec.x_m, spec.y_m, spec.yaw_rad, params.foot_size_m),
             slope_rad=surface.slope_rad))
         given.append(spec.com_height_m is not None)
-    steps.append(_final_stand(steps[-1], elevation, params))
+    steps.append(_final_stand(steps, elevation, params))
     given.append(given[-1])
     heights = com_heights_m(steps, [f.com_height_m for f in steps], elevation, params)
     return Plan(tuple(f if g else replace(f, com_height_m=h) for f, g, h in zip(steps, given, heights)))
 
 
-def _final_stand(last: Footstep, elevation: ElevationMap, params: PlannerParams) -> Footstep:
-    """Stance at the midpoint of `last` and the other foot set down beside it."""
-    x_m, y_m = centre_of_foot_m(last.x_m, last.y_m, last.yaw_rad, last.side, params.foot_distance_m)
-    ox_m, oy_m = foot_of_centre_m(x_m, y_m, last.yaw_rad, other_side(last.side), params.foot_distance_m)
-    other_surface = elevation.footprint_surface(ox_m, oy_m, last.yaw_rad, params.foot_size_m)
-    other_z_m = other_surface.height_at_m(ox_m) if other_surface else elevation.height_at_m(ox_m, oy_m)
+def _final_stand(steps: list[Footstep], elevation: ElevationMap, params: PlannerParams) -> Footstep:
+    """Stance at the midpoint of the last footstep and the other foot's last one: the feet where
+    the plan leaves them (a stop whose last step lands ahead of the other foot stands on both
+    feet there; no foot is moved beside the other)."""
+    last = steps[-1]
+    other = next(f for f in reversed(steps[:-1]) if f.side == other_side(last.side))
+    x_m, y_m = 0.5 * (last.x_m + other.x_m), 0.5 * (last.y_m + other.y_m)
+    yaw_rad = last.yaw_rad + 0.5 * math.remainder(other.yaw_rad - last.yaw_rad, math.tau)
     return Footstep(
-        x_m=x_m, y_m=y_m, z_m=0.5 * (last.z_m + other_z_m), yaw_rad=last.yaw_rad,
+        x_m=x_m, y_m=y_m, z_m=0.5 * (last.z_m + other.z_m), yaw_rad=yaw_rad,
         start_s=last.end_s, single_support_s=params.preview_horizon_s, transition_s=0.0,
         mode="walk", com_height_m=last.com_height_m, side="both",
-        region=elevation.footstep_region(x_m, y_m, last.yaw_rad, params.foot_size_m),
+        region=elevation.footstep_region(x_m, y_m, yaw_rad, params.foot_size_m),
         slope_rad=elevation.slope_at_rad(x_m, y_m))
