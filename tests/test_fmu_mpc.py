@@ -103,13 +103,33 @@ def test_setting_an_output_is_ignored_with_a_warning(fmu_dir):
     s.close()
 
 
+def test_with_no_input_connected_the_mpc_holds_the_robot_standing(fmu_dir):
+    """Simulated standalone on its start values (what an FMU checker or a first try in a new
+    tool does): no plan (plan_count 0), no measured CoM. The MPC stands the robot in place: the
+    CoM at HRP-4's standing height over the origin, at rest, the ZMP under it, f_z = m g."""
+    s = FmpySlave(fmu_dir / "mpc.fmu", instance="standalone")
+    s.initialise()
+    assert s.get(["com_ref_z_m"]) == [pytest.approx(load_robot("hrp4").com_height_m)]
+    mass_kg = load_robot("hrp4").mpc_params().mass_kg
+    for k in range(100):
+        s.step(k * DELTA_S, DELTA_S)
+        x, y, z, vx, vz, zx, zy, fz, phase = s.get(["com_ref_x_m", "com_ref_y_m", "com_ref_z_m",
+                                                    "com_ref_vx_mps", "com_ref_vz_mps", "zmp_x_m",
+                                                    "zmp_y_m", "f_z_N", "support_side"])
+        assert (x, y, vx, vz, zx, zy) == pytest.approx((0.0,) * 6, abs=1e-9)
+        assert z == pytest.approx(load_robot("hrp4").com_height_m, abs=1e-9)
+        assert fz == pytest.approx(mass_kg * 9.81, rel=1e-6) and phase == 0   # both feet
+    assert s.get(["tick", "fallback_count"]) == [100, 0]
+    s.close()
+
+
 def test_a_failing_tick_returns_an_error_status_and_logs_why(fmu_dir):
-    s = FmpySlave(fmu_dir / "mpc.fmu", instance="noplan")   # plan_count stays 0
+    s = FmpySlave(fmu_dir / "mpc.fmu", instance="badplan", values={"plan_count": 13})
     s.initialise()
     with pytest.raises(FMICallException) as info:
         s.step(0.0, DELTA_S)
     assert info.value.status == 2          # do_step returned false: fmi2Discard in pythonfmu
-    assert any(status == 3 and "plan_count = 0" in m and "set the plan inputs" in m
+    assert any(status == 3 and "plan_count = 13" in m and "set the plan inputs" in m
                for status, m in s.messages), s.messages
     s.set(_fixed_inputs())
     with pytest.raises(FMICallException):

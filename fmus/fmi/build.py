@@ -258,5 +258,8 @@ def host_requirements_markdown() -> str:
         "for `do_step` returning false) after a `logStatusError` message saying what failed; an "
         "invalid parameter (an unknown robot, bad terrain text) is logged with `fmi2Error` status "
         "during `fmi2ExitInitializationMode` (which pythonfmu lets return `fmi2OK`), and every "
-        "`fmi2DoStep` then returns `fmi2Discard` with the same message.\n"
+        "`fmi2DoStep` then returns `fmi2Discard` with the same message.\n\n"
+        "On its start values (no input connected: `plan_count` 0, the measured CoM at height 0) "
+        "mpc.fmu holds the robot standing in place: the CoM at the robot's standing height over "
+        "(com_x_m, com_y_m), at rest, the ZMP under it, f_z = m g.\n"
     )

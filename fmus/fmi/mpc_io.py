@@ -10,6 +10,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ismpc.fmus.common.plan import Footstep, Plan
 from ismpc.fmus.fmi.plan_codec import N_PLAN, plan_variables
 from ismpc.fmus.fmi.variables import FmiVar, check_unique
 from ismpc.fmus.mpc.controller import ComState, MpcOutput
@@ -159,9 +160,24 @@ def mpc_params(values: Mapping[str, Any]) -> MpcParams:
 
 
 def measured_com(values: Mapping[str, Any]) -> ComState:
-    return ComState(np.array([values["com_x_m"], values["com_y_m"], values["com_z_m"]], dtype=float),
+    """The measured CoM inputs; a height not above 0 (the inputs left at their start values, nothing
+    connected) stands for the robot standing: its CoM height above the soles, at rest."""
+    z_m = float(values["com_z_m"])
+    if not z_m > 0.0:
+        robot = load_robot(str(values["robot"]))
+        return ComState(np.array([values["com_x_m"], values["com_y_m"], robot.com_height_m], dtype=float),
+                        np.zeros(3))
+    return ComState(np.array([values["com_x_m"], values["com_y_m"], z_m], dtype=float),
                     np.array([values["com_vx_mps"], values["com_vy_mps"], values["com_vz_mps"]],
                              dtype=float))
+
+
+def standing_plan(com: ComState, t_s: float, horizon_s: float) -> Plan:
+    """The plan without plan inputs (plan_count 0: nothing connected): standing in place, a stance
+    under the CoM on flat ground at its height, over the preview horizon from t_s."""
+    return Plan((Footstep(x_m=float(com.position_m[0]), y_m=float(com.position_m[1]), z_m=0.0, yaw_rad=0.0,
+                          start_s=0.0, single_support_s=t_s + 2.0 * horizon_s + 1.0, transition_s=0.0,
+                          mode="walk", com_height_m=float(com.position_m[2]), side="both"),))
 
 
 def swing_foot_xy(values: Mapping[str, Any]) -> np.ndarray | None:
@@ -171,11 +187,17 @@ def swing_foot_xy(values: Mapping[str, Any]) -> np.ndarray | None:
 
 
 def initial_outputs(values: Mapping[str, Any]) -> dict[str, Any]:
-    """Outputs before the first tick: the CoM reference is the measured CoM inputs (so that a
-    master reading outputs at initialisation, as a Jacobi one does, gets a sensible CoM)."""
-    v = {f"com_ref_{a}_m": float(values[f"com_{a}_m"]) for a in _AXES}
-    v.update({f"com_ref_v{a}_mps": float(values[f"com_v{a}_mps"]) for a in _AXES})
-    v["com_height_ref_m"] = float(values["com_z_m"])
+    """Outputs before the first tick: the CoM reference is the measured CoM inputs, or the robot
+    standing when they are unset (so that a master reading outputs at initialisation, as a
+    Jacobi one does, gets a sensible CoM)."""
+    try:
+        com = measured_com(values)
+    except Exception:   # an unknown robot: exit_initialization_mode reports it
+        com = ComState(np.array([float(values[f"com_{a}_m"]) for a in _AXES]),
+                       np.array([float(values[f"com_v{a}_mps"]) for a in _AXES]))
+    v = {f"com_ref_{a}_m": float(com.position_m[i]) for i, a in enumerate(_AXES)}
+    v.update({f"com_ref_v{a}_mps": float(com.velocity_mps[i]) for i, a in enumerate(_AXES)})
+    v["com_height_ref_m"] = float(com.position_m[2])
     return v
 
 

@@ -8,7 +8,9 @@ No Python exception crosses FMI: a failing tick is logged and do_step returns
 False (pythonfmu reports fmi2Discard); an invalid parameter is logged with
 fmi2Error status at the initialisation, and every step then fails with that
 message. An infeasible QP applies the MPC's own fallback, reported on the
-fallback_* outputs.
+fallback_* outputs. With no plan connected (plan_count 0) the MPC stands in place
+(mpc_io.standing_plan), and with no measured CoM (a height not above 0) it starts
+from the robot standing.
 """
 from __future__ import annotations
 
@@ -22,8 +24,8 @@ from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from ismpc.fmus.fmi.mpc_io import (VARIABLES, initial_outputs, measured_com, mpc_params,
-                                   output_values, predicted_com, swing_foot_xy)
-from ismpc.fmus.fmi.plan_codec import decode_plan
+                                   output_values, predicted_com, standing_plan, swing_foot_xy)
+from ismpc.fmus.fmi.plan_codec import decode_plan, encode_plan
 from ismpc.fmus.fmi.resources import bind_resources
 from ismpc.fmus.fmi.variables import initial_values, register_variables
 from ismpc.fmus.mpc.controller import IsMpc
@@ -83,12 +85,18 @@ class IsmpcMpc(Fmi2Slave):
         v = self.values
         if v["use_measured_state"] or self._com is None:
             self._com = measured_com(v)
-        key = tuple(value for name, value in v.items() if name.startswith(_PLAN_PREFIX))
-        if key != self._plan_key:
-            self._plan, self._plan_key = decode_plan(v), key
+        t_s = round(tick * delta, 9)
+        plan_values = v
+        if int(v["plan_count"]) == 0:   # no plan connected: stand in place
+            self._plan = standing_plan(self._com, t_s, self._mpc.params.preview_horizon_s)
+            self._plan_key, plan_values = None, {**v, **encode_plan(self._plan)}
+        else:
+            key = tuple(value for name, value in v.items() if name.startswith(_PLAN_PREFIX))
+            if key != self._plan_key:
+                self._plan, self._plan_key = decode_plan(v), key
         # the runner's tick time round(k delta, 9) to the bit: k delta alone differs from it in
         # the last bit at some k (35 * 0.01 s), which a physics plant grows into another run
-        out = self._mpc.step(round(tick * delta, 9), self._com, self._plan, swing_foot_xy(v))
+        out = self._mpc.step(t_s, self._com, self._plan, swing_foot_xy(v))
         self._com = predicted_com(out)
-        v.update(output_values(out, v, self._mpc.state.fallbacks, self._mpc.state.ticks))
+        v.update(output_values(out, plan_values, self._mpc.state.fallbacks, self._mpc.state.ticks))
         return True
