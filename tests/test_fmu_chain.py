@@ -162,6 +162,23 @@ def test_kinematics_fmu_gives_the_core_joint_targets(fmu_dir, mpc_run):
     assert len(lifted) > 30 and max(lifted) > 0.05
 
 
+def test_kinematics_fmu_on_its_start_values_holds_the_standing_posture(fmu_dir):
+    """Simulated standalone (no plan, no MPC connected), it steps without a discard and its joint
+    targets stay the standing posture of its initialisation, the in-process reset's."""
+    names = JOINT_NAMES["hrp4"]
+    q_names = [f"q[{i}]" for i in range(len(names))]
+    ctrl = KinematicController.from_robot(load_robot("hrp4"), 0.08, iterations_per_tick=4)
+    reset = ctrl.reset(*ctrl.standing_feet(), t_s=0.0)
+    standing = np.array([reset.joint_positions_rad[n] for n in names])
+    s = FmpySlave(fmu_dir / "kinematics.fmu", instance="standalone")
+    s.initialise()
+    for k in range(50):
+        s.step(k * H_S, H_S)
+        assert np.max(np.abs(np.array(s.get(q_names)) - standing)) <= 1e-12, k
+    assert not any(status >= 2 for status, _ in s.messages), s.messages
+    s.close()
+
+
 def _cosim(fmu, values, steps, names):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver

@@ -261,5 +261,6 @@ def host_requirements_markdown() -> str:
         "`fmi2DoStep` then returns `fmi2Discard` with the same message.\n\n"
         "On its start values (no input connected: `plan_count` 0, the measured CoM at height 0) "
         "mpc.fmu holds the robot standing in place: the CoM at the robot's standing height over "
-        "(com_x_m, com_y_m), at rest, the ZMP under it, f_z = m g.\n"
+        "(com_x_m, com_y_m), at rest, the ZMP under it, f_z = m g; kinematics.fmu holds its "
+        "standing posture (the joint targets of its initialisation).\n"
     )

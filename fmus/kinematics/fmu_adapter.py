@@ -5,7 +5,8 @@ The initialisation resets the controller standing on the start sole poses
 the posture's own standing feet at start_x_m, start_y_m, start_yaw_rad, and
 outputs that posture. do_step(t, h) computes the joint targets for t + h, the time of the
 MPC's CoM prediction (com_ref_* inputs), from the plan window and the MPC's
-adapted next footstep. The communication step must equal the control period.
+adapted next footstep; with no plan connected (plan_count 0) it holds the targets it has
+(standing, after the initialisation). The communication step must equal the control period.
 Variables: ismpc.fmus.fmi.kinematics_io. No Python exception crosses FMI: a
 failing step is logged and do_step returns False (fmi2Discard); an invalid
 parameter is logged with fmi2Error status at the initialisation, and every step
@@ -83,6 +84,8 @@ class IsmpcKinematics(Fmi2Slave):
             raise ValueError(f"the communication step {step_size} s must equal the control period "
                              f"delta_s = {delta} s")
         v = self.values
+        if int(v["plan_count"]) == 0:   # no plan connected: hold the posture (standing, after the reset)
+            return
         key = tuple(value for name, value in v.items() if name.startswith(_PLAN_PREFIX))
         if key != self._plan_key:
             self._plan, self._plan_key = decode_plan(v), key
