@@ -79,3 +79,30 @@ def test_the_controller_feeds_the_cop_back_from_the_first_running_step_on():
     assert offsets["before_run"] == pytest.approx([0.0, 0.0], abs=1e-12)
     assert offsets["after_stance"][0] < -0.005
     assert abs(offsets["after_stance"][1]) < 1e-9
+
+
+def test_standing_after_a_run_holds_the_offset_whatever_the_cop():
+    # walk, run one step, land and stand (a stance footstep): on the stance the offset the run
+    # ended with holds, neither fed by the CoP error nor decaying
+    controller = KinematicController.from_robot(load_robot("hrp4"), swing_height_m=0.05)
+    start = controller.reset()
+    com0 = controller.ik.kinematics(start.q, jacobians=False).com_m
+    steps, t = [], 0.0
+    for x, side, ss, tr, mode in ((start.left_sole.x_m, "left", 0.7, 0.2, "walk"), (0.15, "right", 0.3, 0.15, "run"),
+                                  (0.30, "left", 0.5, 0.2, "walk")):
+        y = start.left_sole.y_m if side == "left" else start.right_sole.y_m
+        steps.append(Footstep(x, y, 0.0, 0.0, t, ss, tr, mode, com0[2], side))
+        t += ss + tr
+    stand_x = 0.5 * (steps[-1].x_m + steps[-2].x_m)
+    steps.append(Footstep(stand_x, 0.0, 0.0, 0.0, t, 2.0, 0.0, "walk", com0[2], "both"))
+    plan = Plan(tuple(steps))
+    offsets = []
+    for k in range(1, int(round((t + 0.5) / controller.delta_s)) + 1):
+        tk = k * controller.delta_s
+        com = com0 + np.array([stand_x * min(tk / t, 1.0), 0.0, 0.0])
+        feedback = SupportFeedback(com, com + np.array([-0.03, 0.01, -com[2]]), com.copy(), com)
+        controller.step(tk, com, np.zeros(3), plan, feedback=feedback)
+        if tk > t + 1e-9:
+            offsets.append(controller.state.com_offset_m.copy())
+    assert np.hypot(*offsets[0]) > 1e-3                     # the run's stance moved it
+    assert all(np.array_equal(o, offsets[0]) for o in offsets)

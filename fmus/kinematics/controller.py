@@ -113,6 +113,11 @@ RUNNING_SWING_TOE_DOWN_RAD = math.radians(10.0)
 LEAN_RATE_RADPS = 0.5
 
 
+def standing_at(plan: Plan, index: int) -> bool:
+    """Whether the plan stands at its footstep index: a stance (side both), or past the plan."""
+    return index >= len(plan.footsteps) or plan.footsteps[index].side == "both"
+
+
 def runs_at(plan: Plan, index: int) -> bool:
     """Whether the plan's footstep index is reached by running (a flight before it)."""
     return index < len(plan.footsteps) and plan.footsteps[index].mode == "run"
@@ -331,7 +336,7 @@ class KinematicController:
                                              max_change_rad)
         self.state.lean_rad = lean_rad
         com_ref_position_m, com_ref_velocity_mps = self._stabilised(
-            t_s, plan_runs, schedule, np.asarray(com_ref_position_m, dtype=float),
+            t_s, standing_at(plan, schedule.step_index), schedule, np.asarray(com_ref_position_m, dtype=float),
             np.asarray(com_ref_velocity_mps, dtype=float), _turned(feedback, heading))
         targets = self._targets(com_ref_position_m, poses["left"], poses["right"],
                                 weights["left"], weights["right"], lean_rad)
@@ -383,14 +388,21 @@ class KinematicController:
         error_rad = self.flight_attitude_gain * (feedback.base_pitch_rad - base_pitch_rad(self.state.q[3:7]))
         return {side: turned_against_pitch(pose, com_m, error_rad) for side, pose in poses.items()}
 
-    def _stabilised(self, t_s: float, plan_runs: bool, schedule, com_m: np.ndarray,
+    def _stabilised(self, t_s: float, standing: bool, schedule, com_m: np.ndarray,
                     com_mps: np.ndarray, feedback: SupportFeedback | None
                     ) -> tuple[np.ndarray, np.ndarray]:
         """The CoM reference (m, m/s) shifted by the running stabiliser's offset, which the
-        feedback drives on the supports from the plan's first running step on and which decays in
-        its flights (a walking plan, and the standing and walking before a run, leave it at 0)."""
+        feedback drives on the supports from the plan's first running step on, which decays in
+        its flights and which holds while the robot stands (a stance footstep, or past the plan):
+        a walking plan, and the standing and walking before a run, leave it at 0."""
         if self.stabiliser is None:
             return com_m, com_mps
+        if standing and self.state.ran:
+            # standing after a run: the offset it ended with holds. Fed back there, the CoP of two
+            # feet under the stiff servos kept the contact chattering (run_flat's last 1.6 s: 0.7
+            # of the supported physics steps without force), and let decay, the robot fell
+            shift = self.state.com_offset_m
+            return com_m + np.array([shift[0], shift[1], 0.0]), com_mps
         # every support from the first running step on (the stop after a run too), never a flight:
         # before the run the robot stands and walks open loop (the feedback made its contact chatter)
         supported = self.state.ran and schedule.phase in ("single", "double")

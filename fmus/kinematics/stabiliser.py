@@ -11,7 +11,8 @@ CoP error, both relative to the CoM (so the robot's drift from the MPC's world d
 horizontally, limited to max_offset_m. A CoP behind the MPC's ZMP moves the CoM target back,
 whose deceleration pushes the real ZMP forward. The controller feeds it on every support from a
 plan's first running step on (the stop after the run too); in flights the offset only decays with
-leak_s, and a walking plan, or the standing and walking before a run, never sees it.
+leak_s, while the robot stands after the run (a stance footstep) it holds, and a walking plan, or
+the standing and walking before a run, never sees it.
 """
 from __future__ import annotations
 
