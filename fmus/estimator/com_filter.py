@@ -18,8 +18,8 @@ random walk: what the ankle sensors cannot measure, an external force on the bod
 kinematic CoM's position tells it on the ground: with DISTURBANCE_STD_MPS2 5 (0, off, by default),
 under a (0, 60, 0) N push on walking HRP-4 the lateral velocity estimate stays within 0.045 m/s
 of the truth, 0.14 m/s off without d (the force model then holds the velocity the feet's forces
-give). In a flight nothing measures a position,
-and no force but gravity acts: d is reset to 0 there.
+give). In a flight nothing measures a position, and no force but gravity acts: d is reset to 0
+there.
 
 The discrete transition is exact for constant lambda >= 0 and u: with w = sqrt(lambda) and a
 period T, x(T) = x cosh wT + x' sinh(wT)/w + u (cosh wT - 1)/lambda and x'(T) = x w sinh wT +
