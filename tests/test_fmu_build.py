@@ -10,10 +10,11 @@ from fmpy.validation import validate_fmu
 
 from ismpc.fmus.fmi.plan_codec import N_PLAN
 from ismpc.fmus.fmi.kinematics_io import JOINT_NAMES
-from ismpc.fmus.fmi.build import FMUS, fmu_variables_markdown, host_requirements_markdown, variable_table
+from ismpc.fmus.fmi.build import FMUS, NATIVE, fmu_variables_markdown, host_requirements_markdown, variable_table
 from test_fmu_support import built_fmus
 
 KINDS = ("planner", "mpc", "kinematics", "estimator")
+PYTHON_KINDS = ("mpc", "kinematics", "estimator")   # pythonfmu FMUs; planner.fmu is native
 
 
 @pytest.fixture(scope="session")
@@ -35,7 +36,9 @@ def _description(fmu):
 def test_model_description_is_complete(fmu_dir, kind):
     root, _ = _description(fmu_dir / f"{kind}.fmu")
     cs = root.find("CoSimulation")
-    assert root.get("fmiVersion") == "2.0" and cs.get("needsExecutionTool") == "true"
+    # a pythonfmu FMU needs a Python in its host; the native planner needs nothing
+    assert root.get("fmiVersion") == "2.0"
+    assert cs.get("needsExecutionTool") == ("false" if kind in NATIVE else "true")
     # the MPC, the kinematics and the estimator tick at their sampling time: a fixed communication step
     assert cs.get("canHandleVariableCommunicationStepSize") == ("true" if kind == "planner" else "false")
     defined = {u.get("name") for u in root.find("UnitDefinitions")}
@@ -57,7 +60,7 @@ def test_model_description_is_complete(fmu_dir, kind):
 
 def test_each_fmu_carries_its_modules_under_its_own_name(fmu_dir):
     packages = {}
-    for kind in KINDS:
+    for kind in PYTHON_KINDS:
         _, names = _description(fmu_dir / f"{kind}.fmu")
         with zipfile.ZipFile(fmu_dir / f"{kind}.fmu") as zf:
             slave = zf.read("resources/slavemodule.txt").decode().strip()
@@ -71,7 +74,7 @@ def test_each_fmu_carries_its_modules_under_its_own_name(fmu_dir):
             assert f"resources/{pkg}/robots/hrp4/hrp4.urdf" in names
             assert not any(n.endswith("fmu_adapter.py") for n in names)
         packages[kind] = pkg
-    assert len(set(packages.values())) == len(KINDS)
+    assert len(set(packages.values())) == len(PYTHON_KINDS)
 
 
 def test_variables_markdown_collapses_indexed_rows_and_keeps_joint_names(fmu_dir):
@@ -95,7 +98,7 @@ def test_cli_build_fmus_prints_the_written_files(tmp_path, capsys):
     printed = capsys.readouterr().out.split()
     assert printed == [str(tmp_path / "planner.fmu")]
     assert validate_fmu(printed[0]) == []
-    assert set(FMUS) == set(KINDS)
+    assert set(FMUS) | set(NATIVE) == set(KINDS) and not set(FMUS) & set(NATIVE)
 
 
 def test_built_fmus_are_kept_per_source_hash_and_copied(tmp_path, monkeypatch):
@@ -106,13 +109,30 @@ def test_built_fmus_are_kept_per_source_hash_and_copied(tmp_path, monkeypatch):
     from ismpc.fmus.fmi.bundle import bundle_name
 
     monkeypatch.setenv("ISMPC_CACHE_DIR", str(tmp_path / "cache"))
-    first = build_fmu("planner", tmp_path / "a")
-    kept = list(fmu_cache_dir().glob("*/planner.fmu"))
-    assert len(kept) == 1 and kept[0].parent.name.startswith(bundle_name(FMUS["planner"][0]))
-    second = build_fmu("planner", tmp_path / "b")
+    first = build_fmu("estimator", tmp_path / "a")
+    kept = list(fmu_cache_dir().glob("*/estimator.fmu"))
+    assert len(kept) == 1 and kept[0].parent.name.startswith(bundle_name(FMUS["estimator"][0]))
+    second = build_fmu("estimator", tmp_path / "b")
     assert first.read_bytes() == second.read_bytes() == kept[0].read_bytes()
-    fresh = build_fmu("planner", tmp_path / "c", cache=False)
-    assert validate_fmu(str(fresh)) == [] and list(fmu_cache_dir().glob("*/planner.fmu")) == kept
+    fresh = build_fmu("estimator", tmp_path / "c", cache=False)
+    assert validate_fmu(str(fresh)) == [] and list(fmu_cache_dir().glob("*/estimator.fmu")) == kept
+
+
+def test_native_binaries_are_compiled_once_per_source_hash(tmp_path, monkeypatch):
+    """The native planner's binary is compiled into $ISMPC_CACHE_DIR/fmus/native-<hash of
+    fmus/native>/ and reused: a second build packs the same binary without compiling."""
+    from ismpc.fmus.fmi import native_build
+    from ismpc.fmus.fmi.build import build_fmu, fmu_cache_dir
+
+    monkeypatch.setenv("ISMPC_CACHE_DIR", str(tmp_path / "cache"))
+    first = build_fmu("planner", tmp_path / "a")
+    so = fmu_cache_dir() / f"native-{native_build.sources_hash()}" / "planner.so"
+    assert so.is_file()
+    monkeypatch.setattr(native_build, "build_binaries",
+                        lambda *a, **k: pytest.fail("compiled again with the same sources"))
+    second = build_fmu("planner", tmp_path / "b")
+    with zipfile.ZipFile(first) as a, zipfile.ZipFile(second) as b:
+        assert a.read("binaries/linux64/planner.so") == b.read("binaries/linux64/planner.so") == so.read_bytes()
 
 
 _BUILD_AFTER_LOAD = r"""
@@ -135,7 +155,7 @@ def test_an_fmu_built_after_loading_one_has_its_binaries(fmu_dir, tmp_path):
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, "-c", _BUILD_AFTER_LOAD, str(fmu_dir / "planner.fmu"),
+    proc = subprocess.run([sys.executable, "-c", _BUILD_AFTER_LOAD, str(fmu_dir / "estimator.fmu"),
                            str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     names = proc.stdout.split()

@@ -96,9 +96,10 @@ def test_planner_fmu_keeps_the_crouch_of_an_overhang_behind(fmu_dir):
     assert steps[last + 3][1] == pytest.approx(0.7)
 
 
-def test_planner_with_invalid_terrain_logs_at_initialisation_and_fails_each_step(fmu_dir):
-    s = FmpySlave(fmu_dir / "planner.fmu", values={"terrain": "patches: [{x_m: [1, 0]}]"})
-    s.initialise()
+def test_planner_with_invalid_terrain_fails_its_initialisation_and_each_step(fmu_dir):
+    s = FmpySlave(fmu_dir / "planner.fmu", values={"terrain": '{"patches": [{"x_m": [1, 0]}]}'})
+    with pytest.raises(FMICallException, match="fmi2ExitInitializationMode failed with status 3"):
+        s.initialise()          # fmi2Error
     assert any(status == 3 and "terrain.patches[0]" in m for status, m in s.messages), s.messages
     with pytest.raises(FMICallException):
         s.step(0.0, H_S)

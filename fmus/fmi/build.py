@@ -1,7 +1,8 @@
-"""Build the planner, MPC, kinematics and estimator FMUs (FMI 2.0 co-simulation, pythonfmu).
+"""Build the planner, MPC, kinematics and estimator FMUs (FMI 2.0 co-simulation).
 
 build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu, kinematics.fmu and estimator.fmu.
-Each FMU carries the ismpc modules it needs under a unique top-level name
+planner.fmu is native (a C++ binary with no Python in it, ismpc.fmus.fmi.native_build). The
+others are pythonfmu FMUs: each carries the ismpc modules it needs under a unique top-level name
 (ismpc.fmus.fmi.bundle), so that several FMUs share one interpreter safely and
 the host needs no ismpc installation; its modelDescription.xml is completed by
 ismpc.fmus.fmi.model_description (units, variabilities, ModelStructure) and
@@ -29,11 +30,6 @@ _COMMON = ("fmus/common", "fmus/fmi/variables.py", "fmus/fmi/plan_codec.py",
            "fmus/fmi/resources.py")
 # kind -> (what the FMU carries, "module:attribute" of its variable table)
 FMUS: dict[str, tuple[Bundle, str]] = {
-    "planner": (Bundle("planner", "fmus/planner/fmu_adapter.py",
-                       _COMMON + ("fmus/planner", "fmus/fmi/planner_io.py",
-                                  "fmus/planner/online.py", "fmus/fmi/terrain_codec.py",
-                                  "robots")),
-                "ismpc.fmus.fmi.planner_io:VARIABLES"),
     "mpc": (Bundle("mpc", "fmus/mpc/fmu_adapter.py",
                    _COMMON + ("fmus/mpc", "fmus/fmi/mpc_io.py", "fmus/fmi/jit_cache.py", "robots")),
             "ismpc.fmus.fmi.mpc_io:VARIABLES"),
@@ -48,15 +44,19 @@ FMUS: dict[str, tuple[Bundle, str]] = {
 }
 # third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
 RUNTIME_PACKAGES = {
-    "planner": ("numpy", "yaml"),
     "mpc": ("numpy", "scipy", "numba", "qpsolvers", "proxsuite", "yaml"),
     "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
     "estimator": ("numpy", "pinocchio", "yaml"),
 }
 
 
+# native FMUs (C++ binaries, no Python: ismpc.fmus.fmi.native_build) -> their variable table
+NATIVE = {"planner": "ismpc.fmus.fmi.planner_io:VARIABLES"}
+KINDS = ("planner", "mpc", "kinematics", "estimator")
+
+
 def variable_table(kind: str):
-    module, attr = FMUS[kind][1].split(":")
+    module, attr = (NATIVE[kind] if kind in NATIVE else FMUS[kind][1]).split(":")
     return getattr(importlib.import_module(module), attr)
 
 
@@ -104,10 +104,12 @@ def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
     """Build out_dir/<kind>.fmu and return its path. cache: reuse the FMU built from the same
     sources before (fmu_cache_dir(); building the MPC FMU compiles its kernels, half a minute),
     and keep a new one there."""
-    if kind not in FMUS:
-        raise ConfigError(f"unknown FMU {kind!r}; valid: {', '.join(FMUS)}")
+    if kind not in KINDS:
+        raise ConfigError(f"unknown FMU {kind!r}; valid: {', '.join(KINDS)}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    if kind in NATIVE:
+        return _build_native(kind, out_dir, cache)
     if not cache:
         return _build(kind, out_dir)
     kept = fmu_cache_dir() / _cache_key(kind) / f"{kind}.fmu"
@@ -121,6 +123,20 @@ def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
     dest = out_dir / f"{kind}.fmu"
     shutil.copyfile(kept, dest)
     return dest
+
+
+def _build_native(kind: str, out_dir: Path, cache: bool) -> Path:
+    """The native FMU: its binaries compiled once per source hash in the FMU cache folder
+    (in a temporary folder when cache is False or the cache folder is not writable)."""
+    from ismpc.fmus.fmi.native_build import build_native_fmu
+
+    cache_dir = fmu_cache_dir() if cache else None
+    if cache_dir is not None:
+        try:
+            cache_dir.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            cache_dir = None
+    return build_native_fmu(kind, out_dir / f"{kind}.fmu", variable_table(kind), cache_dir)
 
 
 def _complete(fmu: Path) -> bool:
@@ -160,8 +176,7 @@ def _build(kind: str, out_dir: Path) -> Path:
         try:
             fmu = Path(FmuBuilder.build_FMU(
                 slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg],
-                # the MPC, the kinematics and the estimator step by their sampling time only
-                canHandleVariableCommunicationStepSize=kind == "planner"))
+                            canHandleVariableCommunicationStepSize=False))
             if kind in COMPILED:
                 _add_kernel_cache(fmu, staging / name)
         finally:
@@ -178,8 +193,7 @@ def _build(kind: str, out_dir: Path) -> Path:
     return fmu
 
 
-def build_fmus(out_dir: Path, kinds: tuple[str, ...] = ("planner", "mpc", "kinematics", "estimator"),
-               cache: bool = True) -> list[Path]:
+def build_fmus(out_dir: Path, kinds: tuple[str, ...] = KINDS, cache: bool = True) -> list[Path]:
     """Build the FMUs into out_dir (planner.fmu, mpc.fmu, kinematics.fmu, estimator.fmu); returns
     their paths."""
     return [build_fmu(kind, out_dir, cache) for kind in kinds]
@@ -227,7 +241,17 @@ def host_requirements_markdown() -> str:
     py = f"python{version}"
     packages = sorted({p for ps in RUNTIME_PACKAGES.values() for p in ps})
     return (
-        "The FMUs are pythonfmu FMUs: their binary (`binaries/linux64/<model>.so`) embeds a "
+        "**planner.fmu is native**: its binary (`binaries/linux64/planner.so`) is the planner's "
+        "C++ core (`fmus/native/`) with the FMI 2.0 functions, and needs nothing of the host but "
+        "its C library (the C++ runtime is linked in; it exports only the `fmi2*` functions). Any "
+        "FMI 2.0 co-simulation host loads it as it is: unzip, `dlopen` the binary, pass the "
+        "`resources` folder's `file://` URI to `fmi2Instantiate` (the robots' planner defaults are "
+        "read from there). Its `terrain` and `footsteps` parameters take JSON text with the keys of "
+        "the scenario file's sections. A bad parameter makes `fmi2ExitInitializationMode` return "
+        "`fmi2Error`, and a failed step `fmi2DoStep`, each after a `logStatusError` message saying "
+        "what failed and where.\n\n"
+        "**mpc.fmu, kinematics.fmu and estimator.fmu are pythonfmu FMUs** (their C++ cores are not "
+        "written yet): their binary (`binaries/linux64/<model>.so`) embeds a "
         f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
         "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "
         f"provide a CPython {version} built as a shared library, through these environment "
@@ -259,7 +283,9 @@ def host_requirements_markdown() -> str:
         "invalid parameter (an unknown robot, bad terrain text) is logged with `fmi2Error` status "
         "during `fmi2ExitInitializationMode` (which pythonfmu lets return `fmi2OK`), and every "
         "`fmi2DoStep` then returns `fmi2Discard` with the same message.\n\n"
-        "On its start values (no input connected: `plan_count` 0, the measured CoM at height 0) "
+        "On its start values (no input connected) planner.fmu plans stepping in place at the "
+        "start feet (a velocity of 0); "
+        "on its start values (no input connected: `plan_count` 0, the measured CoM at height 0) "
         "mpc.fmu holds the robot standing in place: the CoM at the robot's standing height over "
         "(com_x_m, com_y_m), at rest, the ZMP under it, f_z = m g; kinematics.fmu holds its "
         "standing posture (the joint targets of its initialisation).\n"

@@ -126,3 +126,40 @@ def fix_fmu(fmu_path: Path, variables: Iterable[FmiVar]) -> None:
                 data = fix_model_description(data, variables)
             zf.writestr(info.filename, data)
     tmp.replace(fmu_path)
+
+
+def native_model_description(model_name: str, identifier: str, guid: str, description: str,
+                             variables: tuple[FmiVar, ...], variable_step: bool) -> bytes:
+    """modelDescription.xml of a native FMU (FMI 2.0 co-simulation): value reference = index in
+    the variable table, units declared, ModelStructure as FMI 2.0 section 2.2.8 requires."""
+    root = Element("fmiModelDescription", fmiVersion="2.0", modelName=model_name, guid=guid,
+                   description=description, generationTool="ismpc", variableNamingConvention="structured",
+                   numberOfEventIndicators="0")
+    SubElement(root, "CoSimulation", modelIdentifier=identifier, needsExecutionTool="false",
+               canHandleVariableCommunicationStepSize="true" if variable_step else "false",
+               canInterpolateInputs="false", canBeInstantiatedOnlyOncePerProcess="false",
+               canNotUseMemoryManagementFunctions="true", canGetAndSetFMUstate="false",
+               canSerializeFMUstate="false", providesDirectionalDerivative="false")
+    root.append(_unit_definitions(v.unit for v in variables if v.type == "Real"))
+    SubElement(root, "LogCategories")
+    SubElement(root.find("LogCategories"), "Category", name="logStatusError",
+               description="a failed initialisation or step, with what failed")
+    mv = SubElement(root, "ModelVariables")
+    scalars = []
+    for vr, v in enumerate(variables):
+        sv = SubElement(mv, "ScalarVariable", name=v.name, valueReference=str(vr),
+                        description=v.description, causality=v.causality,
+                        variability=v.fmi_variability)
+        attrs = {}
+        if v.type == "Real":
+            attrs["unit"] = v.unit
+        if v.causality != "output":
+            start = v.initial_value
+            attrs["start"] = (("true" if start else "false") if v.type == "Boolean"
+                              else str(start) if v.type == "String" else repr(start))
+        else:
+            sv.set("initial", "calculated")
+        SubElement(sv, v.type, attrs)
+        scalars.append(sv)
+    root.append(_model_structure(scalars))
+    return parseString(tostring(root, "UTF-8")).toprettyxml(indent="  ", encoding="UTF-8")

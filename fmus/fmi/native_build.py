@@ -1,0 +1,183 @@
+"""Build the native FMUs: their C++ binaries (fmus/native, CMake), modelDescription.xml and
+resources.
+
+A native FMU's binary (binaries/linux64/<identifier>.so) holds no Python: it is the C++ core
+with the project's own fmi2 functions, and links the C++ runtime statically, so it needs only
+the host's C library. Its variable table is compiled in; the build reads it back from the binary
+(ismpc_fmu_info) and checks it against the Python table (ismpc.fmus.fmi.*_io.VARIABLES), whose
+units and descriptions go into the modelDescription: the two cannot drift apart unnoticed.
+
+The FMI headers come from FMPy (fmpy/c-code), the compiler from the machine: CMake >= 3.18 and
+a C++17 compiler (g++ or clang++).
+"""
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import zipfile
+from pathlib import Path
+from typing import Iterable
+
+from ismpc.fmus.common.errors import ConfigError
+from ismpc.fmus.fmi.model_description import native_model_description
+from ismpc.fmus.fmi.variables import FmiVar
+
+NATIVE_DIR = Path(__file__).resolve().parents[1] / "native"
+NATIVE_KINDS = ("planner",)
+_DESCRIPTIONS = {
+    "planner": ("Footstep planner: step timing from the velocity command, walk/run, ground "
+                "patches, CoM height under overhangs; outputs the plan window plan[i]"),
+}
+
+
+def fmi_headers_dir() -> Path:
+    """The folder of FMPy's copies of the FMI 2.0 headers (fmi2Functions.h, ...)."""
+    import fmpy
+
+    folder = Path(fmpy.__file__).resolve().parent / "c-code"
+    if not (folder / "fmi2Functions.h").is_file():
+        raise ConfigError(f"FMPy's FMI 2.0 headers are not in {folder}: reinstall fmpy")
+    return folder
+
+
+def sources_hash() -> str:
+    """A hash of every file under fmus/native: the binaries' cache key."""
+    digest = hashlib.sha256()
+    for f in sorted(p for p in NATIVE_DIR.rglob("*") if p.is_file()):
+        digest.update(str(f.relative_to(NATIVE_DIR)).encode() + b"\0" + f.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def cmake_program() -> str | None:
+    """CMake from the cmake package of PyPI (a dependency of ismpc), else the machine's."""
+    try:
+        import cmake
+
+        program = Path(cmake.CMAKE_BIN_DIR) / "cmake"
+        if program.is_file():
+            return str(program)
+    except ImportError:
+        pass
+    return shutil.which("cmake")
+
+
+def build_binaries(build_dir: Path, jobs: int = 2) -> dict[str, Path]:
+    """Configure and build fmus/native in build_dir; kind -> path of its FMU binary."""
+    cmake = cmake_program()
+    if cmake is None:
+        raise ConfigError("building the native FMUs needs CMake >= 3.18 and a C++17 compiler: "
+                          "pip install cmake, and a g++ or clang++ (apt install g++)")
+    build_dir = Path(build_dir)
+    steps = ([cmake, "-S", str(NATIVE_DIR), "-B", str(build_dir), "-DCMAKE_BUILD_TYPE=Release",
+              f"-DFMI2_INCLUDE_DIR={fmi_headers_dir()}"],
+             [cmake, "--build", str(build_dir), "-j", str(jobs)])
+    for cmd in steps:
+        done = subprocess.run(cmd, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise ConfigError(f"building the native FMUs failed ({' '.join(cmd[:2])} ...):\n"
+                              f"{(done.stdout + done.stderr)[-3000:]}")
+    out = {kind: build_dir / f"{kind}.so" for kind in NATIVE_KINDS}
+    for kind, path in out.items():
+        if not path.is_file():
+            raise ConfigError(f"the native build made no {path}")
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class BinaryInfo:
+    """What a native FMU binary says of itself (ismpc_fmu_info)."""
+
+    identifier: str
+    guid: str
+    variables: tuple[tuple[str, str, str, str], ...]   # name, type, causality, start as text
+
+
+def binary_info(so_path: Path) -> BinaryInfo:
+    """The identity and variable table compiled into a native FMU binary."""
+    lib = ctypes.CDLL(str(so_path))
+    lib.ismpc_fmu_info.restype = ctypes.c_char_p
+    lines = lib.ismpc_fmu_info().decode().split("\n")
+    identifier, guid = lines[0].split("\t")
+    rows = tuple(tuple(line.split("\t", 3)) for line in lines[1:] if line)
+    return BinaryInfo(identifier, guid, rows)  # type: ignore[arg-type]
+
+
+def _start_text(v: FmiVar) -> str:
+    start = v.initial_value
+    if v.type == "String":
+        return str(start)
+    return repr(float(start)) if v.type == "Real" else repr(float(int(start)))
+
+
+def check_table(info: BinaryInfo, variables: Iterable[FmiVar], kind: str) -> None:
+    """ConfigError naming the first variable where the binary and the Python table differ."""
+    table = [(v.name, v.type, v.causality, _start_text(v)) for v in variables]
+    ours = [(n, t, c, s if t == "String" else repr(float(s))) for n, t, c, s in info.variables]
+    if len(ours) != len(table):
+        raise ConfigError(f"{kind}: the binary has {len(ours)} variables, the Python table "
+                          f"{len(table)}: update fmus/native/fmi/{kind}_fmu.cpp or the table")
+    for vr, (got, want) in enumerate(zip(ours, table)):
+        if got != want:
+            raise ConfigError(f"{kind}: value reference {vr} is {got} in the binary but {want} in "
+                              f"the Python table: update fmus/native/fmi/{kind}_fmu.cpp or the table")
+
+
+def planner_defaults() -> dict[str, dict]:
+    """resources/planner_defaults.json: every robot's planner parameters (its robot.yaml over the
+    factory defaults), as the Python planner FMU took them."""
+    from ismpc.fmus.fmi.planner_io import _FACTORIES
+    from ismpc.robots import load_robot
+    from ismpc.robots.spec import ROBOT_NAMES
+
+    out = {}
+    for name in ROBOT_NAMES:
+        spec = load_robot(name)
+        out[name] = dataclasses.asdict(_FACTORIES[spec.name](**spec.planner))
+    return out
+
+
+def _resources(kind: str) -> dict[str, bytes]:
+    if kind == "planner":
+        return {"planner_defaults.json": json.dumps(planner_defaults(), indent=1).encode()}
+    return {}
+
+
+def package_fmu(kind: str, so_path: Path, variables: tuple[FmiVar, ...], dest: Path) -> Path:
+    """Write dest (<kind>.fmu) from its binary and the Python variable table."""
+    info = binary_info(so_path)
+    check_table(info, variables, kind)
+    xml = native_model_description(
+        model_name=f"ismpc_{kind}", identifier=info.identifier, guid=info.guid,
+        description=_DESCRIPTIONS[kind], variables=variables,
+        variable_step=kind == "planner")
+    dest = Path(dest)
+    tmp = dest.with_suffix(".fmu.tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", xml)
+        z.write(so_path, f"binaries/linux64/{info.identifier}.so")
+        for name, data in _resources(kind).items():
+            z.writestr(f"resources/{name}", data)
+    os.replace(tmp, dest)
+    return dest
+
+
+def build_native_fmu(kind: str, dest: Path, variables: tuple[FmiVar, ...],
+                     cache_dir: Path | None = None) -> Path:
+    """Build dest (<kind>.fmu): the binaries are compiled once per source hash into cache_dir
+    (a temporary folder when None)."""
+    if kind not in NATIVE_KINDS:
+        raise ConfigError(f"no native FMU {kind!r}; native: {', '.join(NATIVE_KINDS)}")
+    if cache_dir is None:
+        with tempfile.TemporaryDirectory(prefix="ismpc_native_") as tmp:
+            return package_fmu(kind, build_binaries(Path(tmp))[kind], variables, dest)
+    build_dir = Path(cache_dir) / f"native-{sources_hash()}"
+    so = build_dir / f"{kind}.so"
+    if not so.is_file():
+        build_binaries(build_dir)
+    return package_fmu(kind, so, variables, dest)

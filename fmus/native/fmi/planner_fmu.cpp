@@ -1,0 +1,258 @@
+// planner.fmu: the velocity-driven footstep planner (paper section 6) as a native FMI 2.0
+// co-simulation slave. The same variables as the Python table ismpc/fmus/fmi/planner_io.py
+// (the build checks the two agree) and the same behaviour as its pythonfmu adapter had:
+//
+// Velocity mode (footsteps parameter empty): the robot stands at start_* at the start; each
+// step replans at t from the footsteps on the ground (at the measured feet when
+// use_measured_feet), with the commands received so far, and outputs the window from the
+// support at t covering [t, t + window_horizon_s + h]. Explicit mode: the listed footsteps are
+// planned once, the support moved to the measured feet as they land, and windowed the same way.
+// The window at the start time is output in initialisation mode already.
+//
+// terrain and footsteps are JSON text (the keys of the scenario file's sections); the robots'
+// planner defaults come from resources/planner_defaults.json, which the build writes from the
+// robot descriptions.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <fstream>
+#include <sstream>
+
+#include "ismpc/fmi/json.hpp"
+#include "ismpc/fmi/slave.hpp"
+#include "ismpc/fmi/terrain_text.hpp"
+#include "ismpc/planner/explicit.hpp"
+#include "ismpc/planner/velocity_planner.hpp"
+
+namespace ismpc::fmi {
+
+namespace {
+
+using planner::PlannerParams;
+
+constexpr int kPlanSize = 12;  // N_PLAN of ismpc/fmus/fmi/plan_codec.py
+constexpr double kWindowMarginS = 0.2;
+
+// planner_<field> parameters, in the table's order: field, type
+const std::pair<const char*, Type> kSettings[] = {
+    {"alpha", Type::real}, {"T_bar_s", Type::real}, {"L_bar_m", Type::real},
+    {"L_max_m", Type::real}, {"foot_distance_m", Type::real}, {"foot_length_m", Type::real},
+    {"foot_width_m", Type::real}, {"com_height_m", Type::real}, {"head_clearance_m", Type::real},
+    {"min_com_height_m", Type::real}, {"double_support_fraction", Type::real},
+    {"initial_double_support_s", Type::real}, {"preview_horizon_s", Type::real},
+    {"overhang_margin_steps", Type::integer}, {"first_support_side", Type::string},
+    {"time_quantum_s", Type::real}, {"max_step_height_m", Type::real},
+    {"friction_coefficient", Type::real}};
+
+const std::pair<const char*, Type> kPlanFields[] = {
+    {"x_m", Type::real}, {"y_m", Type::real}, {"z_m", Type::real}, {"yaw_rad", Type::real},
+    {"start_s", Type::real}, {"single_support_s", Type::real}, {"transition_s", Type::real},
+    {"mode", Type::integer}, {"com_height_m", Type::real}, {"side", Type::integer},
+    {"has_region", Type::boolean}, {"region_x_min_m", Type::real}, {"region_x_max_m", Type::real},
+    {"region_y_min_m", Type::real}, {"region_y_max_m", Type::real}, {"slope_rad", Type::real}};
+
+ModelInfo make_info() {
+  ModelInfo info{"planner", "{8f0d2c1e-6a4b-4e59-b7d3-2c9a41f0e6b1}", {}};
+  auto& v = info.variables;
+  auto add = [&](std::string name, Type type, Causality causality, double start = 0,
+                 std::string text = "") { v.push_back({std::move(name), type, causality, start, std::move(text)}); };
+  add("robot", Type::string, Causality::parameter, 0, "hrp4");
+  add("terrain", Type::string, Causality::parameter);
+  add("footsteps", Type::string, Causality::parameter);
+  for (const char* name : {"start_x_m", "start_y_m", "start_yaw_rad"}) add(name, Type::real, Causality::parameter);
+  for (const auto& [name, type] : kSettings)
+    add(std::string("planner_") + name, type, Causality::parameter, type == Type::string ? 0 : -1);
+  add("window_horizon_s", Type::real, Causality::parameter, 1.8);
+  for (const char* name : {"vx_mps", "vy_mps", "yaw_rate_radps", "com_height_m"})
+    add(name, Type::real, Causality::input);
+  add("use_measured_feet", Type::boolean, Causality::input);
+  for (const char* name : {"left_foot_x_m", "left_foot_y_m", "right_foot_x_m", "right_foot_y_m"})
+    add(name, Type::real, Causality::input);
+  add("plan_count", Type::integer, Causality::output);
+  for (int i = 0; i < kPlanSize; ++i)
+    for (const auto& [field, type] : kPlanFields)
+      add("plan[" + std::to_string(i) + "]." + field, type, Causality::output);
+  add("window_truncated", Type::boolean, Causality::output);
+  add("terrain_stop", Type::integer, Causality::output);
+  for (const char* name : {"terrain_stop_x_m", "terrain_stop_y_m", "terrain_stop_value", "terrain_stop_limit"})
+    add(name, Type::real, Causality::output);
+  return info;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read " + path + ": is fmuResourceLocation the FMU's resources folder?");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void set_field(PlannerParams& p, const std::string& name, const json::Value& value) {
+  const std::string where = "planner." + name;
+  double* reals[] = {&p.alpha, &p.T_bar_s, &p.L_bar_m, &p.L_max_m, &p.foot_distance_m,
+                     &p.foot_length_m, &p.foot_width_m, &p.com_height_m, &p.head_clearance_m,
+                     &p.min_com_height_m, &p.double_support_fraction, &p.initial_double_support_s,
+                     &p.preview_horizon_s, nullptr, nullptr, &p.time_quantum_s,
+                     &p.max_step_height_m, &p.friction_coefficient};
+  for (std::size_t k = 0; k < std::size(kSettings); ++k) {
+    if (name != kSettings[k].first) continue;
+    if (name == "overhang_margin_steps") {
+      const double n = value.number(where);
+      if (n != std::floor(n)) throw ConfigError(where + " must be an integer >= 0");
+      p.overhang_margin_steps = static_cast<int>(n);
+    } else if (name == "first_support_side") {
+      const std::string& side = value.string(where);
+      if (side != "left" && side != "right")
+        throw ConfigError(where + " must be 'left' or 'right', got '" + side + "'");
+      p.first_support_side = side == "left" ? Side::left : Side::right;
+    } else {
+      *reals[k] = value.number(where);
+    }
+    return;
+  }
+  throw ConfigError("unknown planner parameter " + name);
+}
+
+class PlannerSlave final : public Slave {
+ public:
+  PlannerSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging,
+               std::string resources)
+      : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {
+    for (const char* n : {"robot", "terrain", "footsteps", "start_x_m", "start_y_m", "start_yaw_rad",
+                          "window_horizon_s", "vx_mps", "vy_mps", "yaw_rate_radps", "com_height_m",
+                          "use_measured_feet", "left_foot_x_m", "left_foot_y_m", "right_foot_x_m",
+                          "right_foot_y_m", "plan_count", "window_truncated", "terrain_stop"})
+      refs_[n] = ref(n);
+    plan0_ = ref("plan[0].x_m");
+    stop_x_ = ref("terrain_stop_x_m");
+  }
+
+ protected:
+  void initialise(double start_s) override {
+    online_.reset();
+    explicit_.reset();
+    const PlannerParams params = planner_params();
+    const Terrain terrain = terrain_from_json(string(refs_["terrain"]));
+    const std::vector<planner::FootstepSpec> specs = footsteps_from_json(string(refs_["footsteps"]));
+    const planner::StartFeet start{real(refs_["start_x_m"]), real(refs_["start_y_m"]),
+                                   real(refs_["start_yaw_rad"])};
+    if (!specs.empty())
+      explicit_.emplace(planner::explicit_plan(specs, start, terrain, params, start_s));
+    else
+      online_.emplace(planner::VelocityPlanner(params, terrain), start_s, start, command(start_s));
+    update(start_s, 0.0);
+  }
+
+  // the plan at the step's start, its window reaching past the step's end
+  void step(double t_s, double h_s) override { update(t_s, h_s); }
+
+ private:
+  PlannerParams planner_params() const {
+    const json::Value defaults = json::Value::parse(read_file(resources_dir() + "/planner_defaults.json"));
+    const std::string& robot = string(refs_.at("robot"));
+    const json::Value* values = defaults.find(robot);
+    if (values == nullptr) {
+      std::string valid;
+      for (const auto& [name, _] : defaults.object("planner_defaults.json")) valid += (valid.empty() ? "" : ", ") + name;
+      throw ConfigError("unknown robot '" + robot + "'; valid: " + valid);
+    }
+    PlannerParams p;
+    for (const auto& [name, value] : values->object("planner_defaults.json: " + robot)) set_field(p, name, value);
+    for (const auto& [name, type] : kSettings) {
+      const std::size_t vr = ref(std::string("planner_") + name);
+      if (type == Type::string) {
+        if (!string(vr).empty()) set_field(p, name, json::Value::parse("\"" + string(vr) + "\""));
+      } else if (real(vr) >= 0) {
+        char text[40];
+        std::snprintf(text, sizeof text, "%.17g", real(vr));
+        set_field(p, name, json::Value::parse(text));
+      }
+    }
+    // the plan must reach past the window (plus a communication step)
+    const double needed_s = real(refs_.at("window_horizon_s")) + kWindowMarginS;
+    if (p.preview_horizon_s < needed_s) p.preview_horizon_s = needed_s;
+    p.validate();
+    return p;
+  }
+
+  planner::VelocityCommand command(double t_s) const {
+    const double h = real(refs_.at("com_height_m"));
+    planner::VelocityCommand c{t_s, real(refs_.at("vx_mps")), real(refs_.at("vy_mps")),
+                               real(refs_.at("yaw_rate_radps")), std::nullopt};
+    if (h > 0) c.com_height_m = h;
+    return c;
+  }
+
+  // The support footsteps at the measured foot positions (a stance: their midpoint).
+  std::vector<Footstep> landed(const std::vector<Footstep>& support) const {
+    if (!boolean(refs_.at("use_measured_feet"))) return support;
+    const double lx = real(refs_.at("left_foot_x_m")), ly = real(refs_.at("left_foot_y_m"));
+    const double rx = real(refs_.at("right_foot_x_m")), ry = real(refs_.at("right_foot_y_m"));
+    std::vector<Footstep> out(support);
+    for (Footstep& f : out) {
+      if (f.side == Side::left) { f.x_m = lx; f.y_m = ly; }
+      else if (f.side == Side::right) { f.x_m = rx; f.y_m = ry; }
+      else { f.x_m = 0.5 * (lx + rx); f.y_m = 0.5 * (ly + ry); }
+    }
+    return out;
+  }
+
+  void update(double t_s, double step_s) {
+    const double horizon_s = real(refs_.at("window_horizon_s")) + step_s;
+    const planner::MoveFeet move = [this](const std::vector<Footstep>& s) { return landed(s); };
+    if (explicit_) {
+      explicit_.emplace(planner::with_support_moved(*explicit_, t_s, move));
+      write(planner::window(*explicit_, t_s, horizon_s), std::nullopt);
+      return;
+    }
+    online_->receive(command(t_s));
+    const Plan& plan = online_->replan(t_s, move);
+    write(planner::window(plan, t_s, horizon_s), online_->terrain_stop());
+  }
+
+  void write(const Plan& window, const std::optional<planner::TerrainStop>& stop) {
+    const std::size_t count = std::min<std::size_t>(window.footsteps.size(), kPlanSize);
+    set_output(refs_["plan_count"], static_cast<double>(count));
+    constexpr std::size_t n_fields = std::size(kPlanFields);
+    for (std::size_t i = 0; i < kPlanSize; ++i) {
+      double values[n_fields] = {};
+      if (i < count) {
+        const Footstep& f = window.footsteps[i];
+        const Region r = f.region.value_or(Region{0, 0, 0, 0});
+        const double all[n_fields] = {f.x_m, f.y_m, f.z_m, f.yaw_rad, f.start_s, f.single_support_s,
+                                      f.transition_s, static_cast<double>(f.mode), f.com_height_m,
+                                      static_cast<double>(f.side), f.region ? 1.0 : 0.0,
+                                      r.x_min_m, r.x_max_m, r.y_min_m, r.y_max_m, f.slope_rad};
+        std::copy(std::begin(all), std::end(all), values);
+      }
+      for (std::size_t k = 0; k < n_fields; ++k) set_output(plan0_ + i * n_fields + k, values[k]);
+    }
+    set_output(refs_["window_truncated"], window.footsteps.size() > kPlanSize ? 1.0 : 0.0);
+    set_output(refs_["terrain_stop"], stop ? static_cast<double>(stop->kind) : 0.0);
+    const double stop_values[4] = {stop ? stop->x_m : 0.0, stop ? stop->y_m : 0.0,
+                                   stop ? stop->value : 0.0, stop ? stop->limit : 0.0};
+    for (std::size_t k = 0; k < 4; ++k) set_output(stop_x_ + k, stop_values[k]);
+  }
+
+  std::map<std::string, std::size_t> refs_;
+  std::size_t plan0_ = 0, stop_x_ = 0;
+  std::optional<planner::OnlinePlanner> online_;
+  std::optional<Plan> explicit_;
+};
+
+}  // namespace
+
+const ModelInfo& model_info() {
+  static const ModelInfo info = make_info();
+  return info;
+}
+
+std::unique_ptr<Slave> make_slave(std::string instance_name, const fmi2CallbackFunctions* callbacks,
+                                  bool logging_on, std::string resources_dir) {
+  return std::make_unique<PlannerSlave>(std::move(instance_name), callbacks, logging_on,
+                                        std::move(resources_dir));
+}
+
+}  // namespace ismpc::fmi

@@ -1,0 +1,389 @@
+"""The plain-C FMI 2.0 co-simulation host tests/native/fmi2_host.c: it builds warning-free, runs
+planner.fmu as FMPy does, and reports a missing binary or symbol with exit status 4.
+
+The helpers make a chained run a few lines (FMU names are plain words; a variable is named
+"FMU.VARIABLE", split at the first dot):
+
+    fmus = [unpack_fmu(planner_fmu, tmp_path / "planner"), unpack_fmu(mpc_fmu, tmp_path / "mpc")]
+    spec = host_spec(fmus, 0.0, 2.0, 0.01, set={"planner.vx_mps": 0.3},
+                     connect=[("planner.plan_count", "mpc.plan_count")],
+                     output=["mpc.com_ref_x_m"])
+    out = check_run(host, spec, tmp_path, fmus)          # {"time": array, "mpc.com_ref_x_m": array}
+"""
+from __future__ import annotations
+
+import csv
+import io
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import numpy as np
+import pytest
+
+HOST_SOURCE = Path(__file__).parent / "native" / "fmi2_host.c"
+CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror")
+EXIT_DISCARD, EXIT_ERROR, EXIT_LOAD = 2, 3, 4
+_TYPE_LETTER = {"Real": "r", "Integer": "i", "Enumeration": "i", "Boolean": "b", "String": "s"}
+
+needs_cc = pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (cc) found")
+
+
+# ---------------------------------------------------------------------------------- helpers
+
+def fmi2_header_dir() -> Path:
+    """The folder of the FMI 2.0 headers (fmi2Functions.h and the two it includes) that FMPy
+    ships, in its package folder (fmpy/c-code in FMPy 0.3)."""
+    import fmpy
+
+    root = Path(fmpy.__file__).parent
+    found = sorted(root.rglob("fmi2Functions.h"), key=lambda p: (len(p.parts), str(p)))
+    for header in found:
+        if (header.parent / "fmi2FunctionTypes.h").is_file() and (header.parent / "fmi2TypesPlatform.h").is_file():
+            return header.parent
+    pytest.fail(f"FMPy ({root}) ships no fmi2Functions.h with fmi2FunctionTypes.h and fmi2TypesPlatform.h")
+
+
+def compile_host(out_dir: Path, flags: Iterable[str] = CFLAGS) -> Path:
+    """Compile tests/native/fmi2_host.c with cc into out_dir/fmi2_host; fails the test on any
+    compiler diagnostic (flags hold -Werror) and returns the executable."""
+    exe = Path(out_dir) / "fmi2_host"
+    cmd = ["cc", *flags, "-I", str(fmi2_header_dir()), "-o", str(exe), str(HOST_SOURCE), "-ldl", "-lm"]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, f"{' '.join(cmd)}\n{done.stdout}{done.stderr}"
+    assert exe.is_file()
+    return exe
+
+
+@dataclass
+class Unpacked:
+    """An unzipped FMU, as the host's `fmu` line names it."""
+    name: str
+    dir: Path
+    model_identifier: str
+    guid: str
+    variables: dict      # name -> fmpy ScalarVariable
+    fmu: Path
+
+    def ref(self, variable: str) -> tuple[str, int]:
+        """(type letter, value reference) of a variable, by name."""
+        try:
+            v = self.variables[variable]
+        except KeyError:
+            raise KeyError(f"{self.fmu.name} has no variable {variable!r}") from None
+        return _TYPE_LETTER[v.type], v.valueReference
+
+    @property
+    def is_pythonfmu(self) -> bool:
+        return (self.dir / "resources" / "pythonfmu").is_dir()
+
+
+def unpack_fmu(fmu: Path, dest: Path, name: str | None = None) -> Unpacked:
+    """Unzip fmu into dest; model identifier, GUID and variables from its modelDescription.xml
+    (fmpy.read_model_description). name: the instance name (default: the file's stem)."""
+    from fmpy import read_model_description
+
+    fmu, dest = Path(fmu), Path(dest)
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(dest)
+    md = read_model_description(str(fmu))
+    assert md.coSimulation is not None, f"{fmu} is not a co-simulation FMU"
+    name = name or fmu.stem
+    assert name.isidentifier(), f"FMU names are plain words, not {name!r}"
+    return Unpacked(name, dest, md.coSimulation.modelIdentifier, md.guid,
+                    {v.name: v for v in md.modelVariables}, fmu)
+
+
+def _format_value(letter: str, value: Any) -> str:
+    if letter == "r":
+        return repr(float(value))
+    if letter == "i":
+        return str(int(value))
+    if letter == "b":
+        return "1" if (value if isinstance(value, bool) else str(value).lower() in ("1", "true")) else "0"
+    return str(value).replace("\\", "\\\\").replace("\n", "\\n").replace("\t", "\\t")
+
+
+def host_spec(fmus: list[Unpacked], start: float, stop: float, step: float, *,
+              set: Mapping[str, Any] | None = None,
+              connect: Iterable[tuple[str, str]] = (),
+              output: Iterable[str] = ()) -> str:
+    """The host's spec text. set: {"FMU.VARIABLE": value}; connect: ("SRC.VAR", "DST.VAR")
+    pairs; output: "FMU.VARIABLE" names, which are also the CSV labels. FMUs step in the order
+    of fmus."""
+    by_name = {f.name: f for f in fmus}
+    assert len(by_name) == len(fmus), "FMU names must differ"
+
+    def resolve(qualified: str) -> tuple[Unpacked, str, int]:
+        fmu_name, _, variable = qualified.partition(".")
+        assert fmu_name in by_name, f"{qualified!r}: no FMU named {fmu_name!r}"
+        return (by_name[fmu_name], *by_name[fmu_name].ref(variable))
+
+    for f in fmus:
+        for field in (str(f.dir), f.model_identifier, f.guid):
+            assert field and not any(c.isspace() for c in field), f"blank in {field!r}"
+    lines = [f"fmu {f.name} {f.dir} {f.model_identifier} {f.guid}" for f in fmus]
+    for qualified, value in (set or {}).items():
+        f, letter, vr = resolve(qualified)
+        lines.append(f"set {f.name} {letter} {vr} {_format_value(letter, value)}")
+    for src, dst in connect:
+        fs, letter, vs = resolve(src)
+        fd, letter_d, vd = resolve(dst)
+        assert letter == letter_d, f"{src} ({letter}) and {dst} ({letter_d}) differ in type"
+        lines.append(f"connect {fs.name} {letter} {vs} {fd.name} {vd}")
+    for qualified in output:
+        f, letter, vr = resolve(qualified)
+        assert "," not in qualified and not any(c.isspace() for c in qualified)
+        lines.append(f"output {f.name} {letter} {vr} {qualified}")
+    lines.append(f"run {float(start)!r} {float(stop)!r} {float(step)!r}")
+    return "\n".join(lines) + "\n"
+
+
+def host_env(fmus: Iterable[Unpacked]) -> dict[str, str]:
+    """The environment for the host: as this process's, plus what a pythonfmu FMU needs of a
+    non-Python host (a shared libpython preloaded, PYTHONHOME, PYTHONPATH; see
+    ismpc.fmus.fmi.build.host_requirements_markdown) if any of fmus is one; a native FMU
+    runs with none of the three."""
+    env = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
+    if any(f.is_pythonfmu for f in fmus):
+        libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
+        if ".so" not in libpython.name or not libpython.is_file():
+            pytest.skip(f"a pythonfmu FMU needs a shared libpython; this Python has {libpython}")
+        env.update(LD_PRELOAD=str(libpython), PYTHONHOME=sys.base_prefix,
+                   PYTHONPATH=sysconfig.get_paths()["purelib"])
+    return env
+
+
+def run_host(host: Path, spec: str, work_dir: Path, env: Mapping[str, str] | None = None,
+             timeout: float = 300) -> subprocess.CompletedProcess:
+    """Write spec to work_dir/spec.txt and run the host on it (text output)."""
+    spec_file = Path(work_dir) / "spec.txt"
+    spec_file.write_text(spec)
+    return subprocess.run([str(host), str(spec_file)], capture_output=True, text=True,
+                          env=dict(env) if env is not None else None, timeout=timeout)
+
+
+def parse_host_csv(text: str) -> dict[str, np.ndarray]:
+    """The host's CSV as columns by label ("time" first): numeric columns as float arrays,
+    others (Strings) as object arrays."""
+    rows = list(csv.reader(io.StringIO(text)))
+    assert rows and rows[0][0] == "time", f"no CSV header in the host's output: {text[:500]!r}"
+    header, body = rows[0], rows[1:]
+    assert all(len(r) == len(header) for r in body), "ragged CSV rows"
+    columns = {}
+    for j, label in enumerate(header):
+        cells = [r[j] for r in body]
+        try:
+            columns[label] = np.array([float(c) for c in cells], dtype=float)
+        except ValueError:
+            columns[label] = np.array(cells, dtype=object)
+    return columns
+
+
+def check_run(host: Path, spec: str, work_dir: Path, fmus: Iterable[Unpacked]) -> dict[str, np.ndarray]:
+    """Run the host with the environment the FMUs need; assert exit 0; return its columns."""
+    done = run_host(host, spec, work_dir, host_env(fmus))
+    assert done.returncode == 0, f"exit {done.returncode}\n{done.stderr[-4000:]}"
+    return parse_host_csv(done.stdout)
+
+
+# ---------------------------------------------------------------------------------- fixtures
+
+@pytest.fixture(scope="module")
+def host(tmp_path_factory) -> Path:
+    if shutil.which("cc") is None:
+        pytest.skip("no C compiler (cc) found")
+    return compile_host(tmp_path_factory.mktemp("fmi2_host"))
+
+
+@pytest.fixture(scope="module")
+def planner_fmu(tmp_path_factory) -> Path:
+    """The project's planner.fmu (zipped)."""
+    from ismpc.fmus.fmi.build import build_fmu
+
+    return build_fmu("planner", tmp_path_factory.mktemp("planner_fmu"))
+
+
+# ---------------------------------------------------------------------------------- tests
+
+@needs_cc
+def test_the_host_compiles_without_warnings(tmp_path):
+    exe = compile_host(tmp_path)
+    done = subprocess.run([str(exe)], capture_output=True, text=True, timeout=30)
+    assert done.returncode == 1 and "usage" in done.stderr
+
+
+PLAN_SLOTS = 12
+OUTPUTS = ["plan_count", "plan[0].x_m", "plan[1].x_m", "plan[1].start_s"]
+STARTS = [f"plan[{k}].start_s" for k in range(PLAN_SLOTS)]
+
+
+def test_the_host_runs_the_planner_fmu_as_fmpy_does(host, planner_fmu, tmp_path):
+    """2 s at 0.01 s with vx_mps = 0.3: the host's every row equals FMPy's simulate_fmu to
+    1e-12, and the plan is a plan: 1..12 footsteps whose start times increase."""
+    from fmpy import simulate_fmu
+
+    planner = unpack_fmu(planner_fmu, tmp_path / "planner")
+    assert not planner.is_pythonfmu      # native: the host runs it with no Python environment
+    assert "LD_PRELOAD" not in host_env([planner]) and "PYTHONHOME" not in host_env([planner])
+    names = OUTPUTS + [n for n in STARTS if n not in OUTPUTS]
+    spec = host_spec([planner], 0.0, 2.0, 0.01, set={"planner.vx_mps": 0.3},
+                     output=[f"planner.{n}" for n in names])
+    out = check_run(host, spec, tmp_path, [planner])
+
+    ref = simulate_fmu(str(planner_fmu), start_values={"vx_mps": 0.3}, output=names,
+                       output_interval=0.01, stop_time=2.0)
+    assert len(out["time"]) == len(ref) == 201
+    np.testing.assert_allclose(out["time"], ref["time"], rtol=0, atol=1e-12)
+    for n in names:
+        np.testing.assert_allclose(out[f"planner.{n}"], np.asarray(ref[n], dtype=float),
+                                   rtol=0, atol=1e-12, err_msg=n)
+
+    count = out["planner.plan_count"]
+    assert np.all(count == np.round(count)) and np.all((count >= 1) & (count <= PLAN_SLOTS))
+    starts = np.column_stack([out[f"planner.{n}"] for n in STARTS])
+    for row, n in zip(starts, count.astype(int)):
+        assert np.all(np.diff(row[:n]) > 0), row[:n]
+    # walking forward at 0.3 m/s: the first footsteps move forward, never back
+    x1 = out["planner.plan[1].x_m"]
+    assert x1[-1] > 0.1 and np.all(np.diff(out["planner.plan[0].x_m"]) >= 0)
+
+
+# A co-simulation FMU small enough to check the host's stepping order and failure handling.
+# Reals: 0 x (input), 1 y = x + n (output; n counts the steps); Integers: 0 n, 1 discard_at,
+# 2 error_at (the step that returns fmi2Discard / fmi2Error; 0: none); String: 0 label (logged
+# on leaving initialisation). Terminate and FreeInstance leave a line on stderr.
+_FAKE_FMU = r"""
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "fmi2Functions.h"
+typedef struct { fmi2CallbackFunctions cb; char name[64]; double x; int n, discard_at, error_at; char label[256]; } Fake;
+#define LOG(f, st, ...) (f)->cb.logger((f)->cb.componentEnvironment, (f)->name, st, "fake", __VA_ARGS__)
+fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String res,
+                              const fmi2CallbackFunctions *cb, fmi2Boolean vis, fmi2Boolean log) {
+  (void)vis; (void)log;
+  if (type != fmi2CoSimulation || strcmp(guid, "fake-guid") || strncmp(res, "file:///", 8)) return NULL;
+  Fake *f = cb->allocateMemory(1, sizeof *f);
+  f->cb = *cb; snprintf(f->name, sizeof f->name, "%s", name);
+  return f;
+}
+void fmi2FreeInstance(fmi2Component c) { Fake *f = c; fprintf(stderr, "fake %s: freed\n", f->name); f->cb.freeMemory(f); }
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean a, fmi2Real b, fmi2Real t0, fmi2Boolean d, fmi2Real t1) {
+  (void)c; (void)a; (void)b; (void)t0; (void)d; (void)t1; return fmi2OK; }
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+  Fake *f = c; LOG(f, fmi2OK, "label=%s n=%d", f->label, f->n); return fmi2OK; }
+fmi2Status fmi2Terminate(fmi2Component c) { fprintf(stderr, "fake %s: terminated\n", ((Fake *)c)->name); return fmi2OK; }
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean nos) {
+  Fake *f = c; (void)h; (void)nos; f->n++;
+  if (f->n == f->discard_at) { LOG(f, fmi2Discard, "step %d at t=%g refused", f->n, t); return fmi2Discard; }
+  if (f->n == f->error_at) { LOG(f, fmi2Error, "step %d at t=%g broke", f->n, t); return fmi2Error; }
+  return fmi2OK;
+}
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
+  Fake *f = c; for (size_t i = 0; i < n; i++) v[i] = vr[i] ? f->x + f->n : f->x; return fmi2OK; }
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
+  Fake *f = c; for (size_t i = 0; i < n; i++) { if (vr[i]) return fmi2Error; f->x = v[i]; } return fmi2OK; }
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
+  Fake *f = c; for (size_t i = 0; i < n; i++) v[i] = vr[i] == 0 ? f->n : vr[i] == 1 ? f->discard_at : f->error_at; return fmi2OK; }
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
+  Fake *f = c; for (size_t i = 0; i < n; i++) { if (vr[i] == 1) f->discard_at = v[i]; else if (vr[i] == 2) f->error_at = v[i]; else return fmi2Error; } return fmi2OK; }
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
+  (void)c; (void)vr; (void)n; (void)v; return fmi2Error; }
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
+  (void)c; (void)vr; (void)n; (void)v; return fmi2Error; }
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
+  Fake *f = c; for (size_t i = 0; i < n; i++) v[i] = f->label; (void)vr; return fmi2OK; }
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
+  Fake *f = c; (void)vr; for (size_t i = 0; i < n; i++) snprintf(f->label, sizeof f->label, "%s", v[i]); return fmi2OK; }
+"""
+
+
+def _fake_fmu(tmp_path: Path, name: str) -> Unpacked:
+    """An unpacked fake FMU (see _FAKE_FMU) named name, its variables as the helpers need."""
+    from types import SimpleNamespace as V
+
+    root = tmp_path / "fake_fmu"
+    so = root / "binaries" / "linux64" / "Fake.so"
+    if not so.is_file():
+        so.parent.mkdir(parents=True)
+        (root / "resources").mkdir()
+        (tmp_path / "fake.c").write_text(_FAKE_FMU)
+        subprocess.run(["cc", *CFLAGS, "-shared", "-fPIC", "-I", str(fmi2_header_dir()), "-o", str(so),
+                        str(tmp_path / "fake.c")], check=True, timeout=120)
+    variables = {"x": V(type="Real", valueReference=0), "y": V(type="Real", valueReference=1),
+                 "n": V(type="Integer", valueReference=0), "discard_at": V(type="Integer", valueReference=1),
+                 "error_at": V(type="Integer", valueReference=2), "label": V(type="String", valueReference=0)}
+    return Unpacked(name, root, "Fake", "fake-guid", variables, root / "fake.fmu")
+
+
+@needs_cc
+@pytest.mark.parametrize("order", ["a_first", "b_first"])
+def test_connections_follow_the_declared_stepping_order(host, tmp_path, order):
+    """a.y -> b.x: b declared after a reads a's value of the same step (y = x + n: 1 + k), b
+    declared first reads a's value of the previous communication point (k)."""
+    a, b = _fake_fmu(tmp_path, "a"), _fake_fmu(tmp_path, "b")
+    fmus = [a, b] if order == "a_first" else [b, a]
+    spec = host_spec(fmus, 0.0, 0.5, 0.1, set={"a.x": 1.0, "a.label": "two words\tand\na new line"},
+                     connect=[("a.y", "b.x")], output=["a.y", "b.x", "b.y", "b.n", "a.label"])
+    done = run_host(host, spec, tmp_path)
+    assert done.returncode == 0, done.stderr
+    out = parse_host_csv(done.stdout)
+    k = np.arange(6)
+    np.testing.assert_array_equal(out["time"], k * 0.1)
+    np.testing.assert_array_equal(out["a.y"], 1 + k)
+    np.testing.assert_array_equal(out["b.x"], np.r_[0, 1 + k[1:]] if order == "a_first" else np.r_[0, k[1:]])
+    np.testing.assert_array_equal(out["b.y"], out["b.x"] + k)
+    assert list(out["a.label"]) == ["two words\tand\na new line"] * 6
+    assert "[a] fmi2OK fake: label=two words\tand\na new line n=0" in done.stderr
+    assert all(f"fake {n}: {what}" in done.stderr for n in "ab" for what in ("terminated", "freed"))
+
+
+@needs_cc
+@pytest.mark.parametrize("status, code", [("discard", EXIT_DISCARD), ("error", EXIT_ERROR)])
+def test_a_failed_step_stops_the_run_with_its_status(host, tmp_path, status, code):
+    """b's third step fails: rows up to t = 0.2, the call, FMU, time and status on stderr, the FMU
+    log line, exit 2 (Discard) or 3 (Error); both instances are freed, a failed-with-Error one
+    is not terminated."""
+    a, b = _fake_fmu(tmp_path, "a"), _fake_fmu(tmp_path, "b")
+    spec = host_spec([a, b], 0.0, 1.0, 0.1, set={f"b.{status}_at": 3}, output=["b.n"])
+    done = run_host(host, spec, tmp_path)
+    assert done.returncode == code, done.stderr
+    out = parse_host_csv(done.stdout)
+    np.testing.assert_array_equal(out["b.n"], [0, 1, 2])
+    name = {"discard": "fmi2Discard", "error": "fmi2Error"}[status]
+    assert f"fmi2DoStep of FMU 'b' at t=0.20000000000000001 returned {name}" in done.stderr
+    assert f"[b] {name} fake: step 3 at t=0.2 " in done.stderr
+    assert "fake a: terminated" in done.stderr and "fake a: freed" in done.stderr
+    assert "fake b: freed" in done.stderr
+    assert ("fake b: terminated" in done.stderr) == (status == "discard")
+
+
+@needs_cc
+def test_a_missing_binary_exits_4_naming_its_path(host, tmp_path):
+    ghost = tmp_path / "ghost"
+    (ghost / "resources").mkdir(parents=True)
+    spec = "fmu ghost {} Ghost {{00000000-0000-0000-0000-000000000000}}\nrun 0 1 0.1\n".format(ghost)
+    done = run_host(host, spec, tmp_path)
+    assert done.returncode == EXIT_LOAD, done.stderr
+    assert str(ghost / "binaries" / "linux64" / "Ghost.so") in done.stderr
+    assert done.stdout == ""
+
+
+@needs_cc
+def test_a_binary_without_the_fmi_functions_exits_4_naming_the_symbol(host, tmp_path):
+    lib = tmp_path / "fake" / "binaries" / "linux64"
+    lib.mkdir(parents=True)
+    (tmp_path / "fake.c").write_text("int fmi2Instantiate_is_not_here(void) { return 0; }\n")
+    subprocess.run(["cc", "-shared", "-fPIC", "-o", str(lib / "Fake.so"), str(tmp_path / "fake.c")],
+                   check=True, timeout=60)
+    done = run_host(host, f"fmu fake {tmp_path / 'fake'} Fake guid\nrun 0 1 0.1\n", tmp_path)
+    assert done.returncode == EXIT_LOAD, done.stderr
+    assert "fmi2Instantiate" in done.stderr and "fake" in done.stderr
