@@ -194,7 +194,7 @@ def test_fmu_call_failures_name_the_fmu_the_call_and_the_time():
         with pytest.raises(CosimError) as info:   # the MPC steps by its sampling time only
             mpc.do_step(0.02, 0.005)
         text = str(info.value)
-        assert "mpc.fmu: fmi2DoStep at t = 0.020000 s returned fmi2Discard" in text
+        assert "mpc.fmu: fmi2DoStep at t = 0.020000 s returned fmi2Error" in text
         assert "must equal the MPC sampling time" in text
     finally:
         mpc.close()

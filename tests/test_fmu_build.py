@@ -14,7 +14,7 @@ from ismpc.fmus.fmi.build import FMUS, NATIVE, fmu_variables_markdown, host_requ
 from test_fmu_support import built_fmus
 
 KINDS = ("planner", "mpc", "kinematics", "estimator")
-PYTHON_KINDS = ("mpc", "kinematics", "estimator")   # pythonfmu FMUs; planner.fmu is native
+PYTHON_KINDS = ("kinematics", "estimator")   # pythonfmu FMUs; planner.fmu and mpc.fmu are native
 
 
 @pytest.fixture(scope="session")

@@ -1,4 +1,5 @@
-"""mpc.fmu outside this process's ismpc: a Python host without ismpc, and a C host (no Python at all)."""
+"""mpc.fmu (native) outside this process's ismpc: a Python host without ismpc, and a C host with no
+Python environment at all; kinematics.fmu (pythonfmu) beside it in one interpreter."""
 from __future__ import annotations
 
 import json
@@ -6,7 +7,6 @@ import os
 import shutil
 import subprocess
 import sys
-import sysconfig
 import zipfile
 
 import numpy as np
@@ -63,15 +63,15 @@ print(json.dumps(sorted(m for m in sys.modules if m.startswith("ismpc"))))
 
 
 def test_a_python_host_without_ismpc_runs_the_fmu(fmu_dir, expected):
-    """fmpy.simulate_fmu in a fresh interpreter where `import ismpc` fails: the FMU's own
-    bundled copy (ismpc_mpc_<hash>) computes the same trajectory as the core here."""
+    """fmpy.simulate_fmu in a fresh interpreter where `import ismpc` fails: the native FMU imports
+    no Python module and computes the same trajectory as the Python core here."""
     proc = subprocess.run([sys.executable, "-c", _HIDDEN_ISMPC, str(fmu_dir / "mpc.fmu"),
                            json.dumps(_inputs()), str(STEPS)], capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 0, proc.stderr
     rows, modules = (json.loads(line) for line in proc.stdout.strip().splitlines()[-2:])
     assert np.max(np.abs(np.array(rows) - expected)) <= 1e-9
-    assert modules and all(m.startswith("ismpc_mpc_") for m in modules)
+    assert modules == []
 
 
 _TWO_EXTRACTIONS = r"""
@@ -179,13 +179,14 @@ int main(int argc, char **argv) {
   term(c);
   freei(c);
   fflush(stdout);
-  _exit(0);  /* pythonfmu finalises Python at unload; extension exit handlers crash there */
+  if (dlclose(lib)) { fprintf(stderr, "dlclose: %s\n", dlerror()); return 5; }
+  return 0;  /* a plain exit: the native FMU has nothing that crashes at unload */
 }
 """
 
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc to build the C host")
-def test_a_c_host_runs_the_fmu_with_the_documented_environment(fmu_dir, expected, tmp_path):
+def test_a_c_host_runs_the_fmu_with_no_python_environment(fmu_dir, expected, tmp_path):
     host = tmp_path / "host"
     (tmp_path / "host.c").write_text(_C_HOST)
     subprocess.run(["gcc", "-O1", "-o", str(host), str(tmp_path / "host.c"), "-ldl"], check=True,
@@ -202,35 +203,10 @@ def test_a_c_host_runs_the_fmu_with_the_documented_environment(fmu_dir, expected
             *(str(v[n].valueReference) for n in COM)]
     env = {k: x for k, x in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
 
-    bare = subprocess.run(args, capture_output=True, text=True, env=env, timeout=120)
-    assert bare.returncode == 4 and "undefined symbol" in bare.stderr      # no libpython: no load
+    env = {"PATH": "/usr/bin:/bin"}      # no Python environment: the native FMU needs none
 
-    libpython = os.path.join(sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY"))
-    env.update(LD_PRELOAD=libpython, PYTHONHOME=sys.base_prefix,
-               PYTHONPATH=sysconfig.get_paths()["purelib"])
     proc = subprocess.run(args, capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr
     rows = np.array([[float(x) for x in line.split(",")] for line in proc.stdout.split()])
     assert rows.shape == (STEPS, 3)
     assert np.max(np.abs(rows - expected)) <= 1e-9
-
-
-def test_the_mpc_fmu_carries_its_compiled_kernels(fmu_dir, expected):
-    """A fresh host unpacks mpc.fmu and ticks it: every numba kernel is loaded from the FMU's
-    own resources (compiled at build time), none is compiled or saved, and the trajectory is
-    the core's. NUMBA_DEBUG_CACHE makes numba log each cache load and save."""
-    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
-    proc = subprocess.run([sys.executable, "-c", _HIDDEN_ISMPC, str(fmu_dir / "mpc.fmu"),
-                           json.dumps(_inputs()), str(STEPS)], capture_output=True, text=True,
-                          timeout=120, env=env)
-    assert proc.returncode == 0, proc.stderr
-    log = proc.stdout.splitlines()
-    rows = json.loads(log[-2])
-    assert np.max(np.abs(np.array(rows) - expected)) <= 1e-9
-    loaded = [line for line in log if line.startswith("[cache] data loaded from")]
-    assert not [line for line in log if line.startswith("[cache] data saved")]
-    with zipfile.ZipFile(fmu_dir / "mpc.fmu") as z:
-        carried = [n for n in z.namelist() if n.endswith(".nbc")]
-    assert carried and len(loaded) >= 10
-    # loaded from the unpacked FMU's resources, under its bundle's name
-    assert all("/resources/ismpc_mpc_" in line for line in loaded)

@@ -74,32 +74,33 @@ def test_libcosim_run_matches_fmpy(fmu_dir, fmpy_run):
     assert np.max(np.abs(np.array(rows) - fmpy_run)) <= 1e-9
 
 
-def test_invalid_robot_is_an_error_logged_at_initialisation_and_every_step_fails(fmu_dir):
+def test_invalid_robot_is_an_error_at_initialisation_and_every_step_fails(fmu_dir):
     s = FmpySlave(fmu_dir / "mpc.fmu", instance="bad", values={"robot": "atlas"})
-    # pythonfmu cannot return fmi2Error from the initialisation without a Python exception,
-    # and an exception would make it report fmi2Fatal and crash in fmi2FreeInstance
-    s.initialise()
-    errors = [m for status, m in s.messages if status == 3]     # fmi2Error
+    with pytest.raises(FMICallException) as info:
+        s.initialise()
+    assert info.value.status == 3                                 # fmi2Error
+    errors = [m for status, m in s.messages if status == 3]
     assert len(errors) == 1 and "unknown robot 'atlas'" in errors[0] and "hrp4, op3" in errors[0]
-    s.set(_fixed_inputs())
     for _ in range(2):
         with pytest.raises(FMICallException) as info:
             s.step(0.0, DELTA_S)
-        assert info.value.status == 2                             # fmi2Discard
-    assert sum("unknown robot 'atlas'" in m for _, m in s.messages) == 3
+        assert info.value.status == 3
+    assert any("after an error" in m for _, m in s.messages)
     s.close()                                                     # no crash on free
     ok = run_fmpy(fmu_dir / "mpc.fmu", _fixed_inputs(), COM, 3, DELTA_S)
     assert ok.shape == (3, 3) and np.all(np.isfinite(ok))
 
 
-def test_setting_an_output_is_ignored_with_a_warning(fmu_dir):
+def test_setting_an_output_is_an_error_that_changes_nothing(fmu_dir):
     s = FmpySlave(fmu_dir / "mpc.fmu", values=_fixed_inputs())
     s.initialise()
     s.step(0.0, DELTA_S)
     before = s.get(["com_ref_x_m"])
-    s.set({"com_ref_x_m": 5.0})
+    with pytest.raises(FMICallException) as info:
+        s.set({"com_ref_x_m": 5.0})
+    assert info.value.status == 3
     assert s.get(["com_ref_x_m"]) == before
-    assert any(status == 1 and "com_ref_x_m is an output" in m for status, m in s.messages)
+    assert any(status == 3 and "com_ref_x_m is an output" in m for status, m in s.messages)
     s.close()
 
 
@@ -128,16 +129,25 @@ def test_a_failing_tick_returns_an_error_status_and_logs_why(fmu_dir):
     s.initialise()
     with pytest.raises(FMICallException) as info:
         s.step(0.0, DELTA_S)
-    assert info.value.status == 2          # do_step returned false: fmi2Discard in pythonfmu
+    assert info.value.status == 3          # fmi2Error
     assert any(status == 3 and "plan_count = 13" in m and "set the plan inputs" in m
                for status, m in s.messages), s.messages
-    s.set(_fixed_inputs())
+    s.close()
+    s = FmpySlave(fmu_dir / "mpc.fmu", instance="badstep", values=_fixed_inputs())
+    s.initialise()
     with pytest.raises(FMICallException):
         s.step(0.0, 0.02)                  # not the MPC sampling time
     assert any("must equal the MPC sampling time delta_s = 0.01" in m for _, m in s.messages)
-    s.step(0.0, DELTA_S)                   # with valid inputs the same instance steps again
+    # after fmi2Error the instance only resets: then it initialises and steps again
+    s.slave.reset()
+    s.slave.setupExperiment(startTime=0.0)
+    s.slave.enterInitializationMode()
+    s.set(_fixed_inputs())
+    s.initialise()
+    s.step(0.0, DELTA_S)
     assert s.get(["tick"]) == [1]
     s.close()
+
 
 
 @pytest.mark.parametrize("adaptation, kind", [(True, 1), (False, 2)])

@@ -1,8 +1,8 @@
 """Build the planner, MPC, kinematics and estimator FMUs (FMI 2.0 co-simulation).
 
 build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu, kinematics.fmu and estimator.fmu.
-planner.fmu is native (a C++ binary with no Python in it, ismpc.fmus.fmi.native_build). The
-others are pythonfmu FMUs: each carries the ismpc modules it needs under a unique top-level name
+planner.fmu and mpc.fmu are native (C++ binaries with no Python in them,
+ismpc.fmus.fmi.native_build). kinematics.fmu and estimator.fmu are pythonfmu FMUs: each carries the ismpc modules it needs under a unique top-level name
 (ismpc.fmus.fmi.bundle), so that several FMUs share one interpreter safely and
 the host needs no ismpc installation; its modelDescription.xml is completed by
 ismpc.fmus.fmi.model_description (units, variabilities, ModelStructure) and
@@ -14,7 +14,6 @@ import importlib
 import os
 import re
 import shutil
-import subprocess
 import sys
 import sysconfig
 import tempfile
@@ -23,16 +22,12 @@ from pathlib import Path
 
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.fmi.bundle import Bundle, bundle_name, stage_bundle
-from ismpc.fmus.fmi.jit_cache import stamp_sources
 from ismpc.fmus.fmi.model_description import fix_fmu
 
 _COMMON = ("fmus/common", "fmus/fmi/variables.py", "fmus/fmi/plan_codec.py",
            "fmus/fmi/resources.py")
 # kind -> (what the FMU carries, "module:attribute" of its variable table)
 FMUS: dict[str, tuple[Bundle, str]] = {
-    "mpc": (Bundle("mpc", "fmus/mpc/fmu_adapter.py",
-                   _COMMON + ("fmus/mpc", "fmus/fmi/mpc_io.py", "fmus/fmi/jit_cache.py", "robots")),
-            "ismpc.fmus.fmi.mpc_io:VARIABLES"),
     "kinematics": (Bundle("kinematics", "fmus/kinematics/fmu_adapter.py",
                           _COMMON + ("fmus/kinematics", "fmus/fmi/kinematics_io.py", "fmus/fmi/joints.py",
                                      "fmus/fmi/terrain_codec.py", "robots")),
@@ -44,44 +39,19 @@ FMUS: dict[str, tuple[Bundle, str]] = {
 }
 # third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
 RUNTIME_PACKAGES = {
-    "mpc": ("numpy", "scipy", "numba", "qpsolvers", "proxsuite", "yaml"),
     "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
     "estimator": ("numpy", "pinocchio", "yaml"),
 }
 
 
 # native FMUs (C++ binaries, no Python: ismpc.fmus.fmi.native_build) -> their variable table
-NATIVE = {"planner": "ismpc.fmus.fmi.planner_io:VARIABLES"}
+NATIVE = {"planner": "ismpc.fmus.fmi.planner_io:VARIABLES", "mpc": "ismpc.fmus.fmi.mpc_io:VARIABLES"}
 KINDS = ("planner", "mpc", "kinematics", "estimator")
 
 
 def variable_table(kind: str):
     module, attr = (NATIVE[kind] if kind in NATIVE else FMUS[kind][1]).split(":")
     return getattr(importlib.import_module(module), attr)
-
-
-# kind -> the module whose compile_kernels() compiles the FMU's numba kernels at build time
-COMPILED = {"mpc": "fmus.mpc.warmup"}
-
-
-def _compile_kernels(staging: Path, package: str, module: str) -> None:
-    """Compile the staged copy's kernels into its __pycache__ folders (in a separate process,
-    which imports the staged copy under its FMU name), after fixing its sources' times."""
-    stamp_sources(staging / package)
-    code = (f"import sys; sys.path.insert(0, {str(staging)!r}); "
-            f"from {package}.{module} import compile_kernels; compile_kernels()")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    if done.returncode != 0:
-        raise ConfigError(f"compiling the kernels of the FMU package {package} failed:\n"
-                          f"{done.stderr[-2000:]}")
-
-
-def _add_kernel_cache(fmu: Path, pkg: Path) -> None:
-    """Put the compiled kernels (numba's .nbi / .nbc files) into the FMU's resources beside
-    their sources (the FMU builder leaves __pycache__ folders out)."""
-    with zipfile.ZipFile(fmu, "a") as z:
-        for f in sorted(pkg.rglob("__pycache__/*.nb[ic]")):
-            z.write(f, arcname=str(Path("resources") / pkg.name / f.relative_to(pkg)))
 
 
 def fmu_cache_dir() -> Path:
@@ -94,16 +64,14 @@ def fmu_cache_dir() -> Path:
 
 
 def _cache_key(kind: str) -> str:
-    """The FMU's bundle name (a hash of its sources) and what its compiled kernels depend on."""
-    import numba
-
-    return f"{bundle_name(FMUS[kind][0])}-py{sys.version_info[0]}{sys.version_info[1]}-numba{numba.__version__}"
+    """The FMU's bundle name (a hash of its sources) and the Python it was built with."""
+    return f"{bundle_name(FMUS[kind][0])}-py{sys.version_info[0]}{sys.version_info[1]}"
 
 
 def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
     """Build out_dir/<kind>.fmu and return its path. cache: reuse the FMU built from the same
-    sources before (fmu_cache_dir(); building the MPC FMU compiles its kernels, half a minute),
-    and keep a new one there."""
+    sources before (fmu_cache_dir(); a native FMU compiles its C++, a minute), and keep a new one
+    there."""
     if kind not in KINDS:
         raise ConfigError(f"unknown FMU {kind!r}; valid: {', '.join(KINDS)}")
     out_dir = Path(out_dir)
@@ -171,14 +139,10 @@ def _build(kind: str, out_dir: Path) -> Path:
     with tempfile.TemporaryDirectory(prefix=f"ismpc_fmu_{kind}_") as tmp:
         staging = Path(tmp)
         pkg, slave = stage_bundle(bundle, staging)
-        if kind in COMPILED:
-            _compile_kernels(staging, name, COMPILED[kind])
         try:
             fmu = Path(FmuBuilder.build_FMU(
                 slave, dest=out_dir / f"{kind}.fmu", project_files=[pkg],
                             canHandleVariableCommunicationStepSize=False))
-            if kind in COMPILED:
-                _add_kernel_cache(fmu, staging / name)
         finally:
             # the builder imported the staged copy: forget it, the FMU brings its own
             while str(staging) in sys.path:
@@ -241,16 +205,18 @@ def host_requirements_markdown() -> str:
     py = f"python{version}"
     packages = sorted({p for ps in RUNTIME_PACKAGES.values() for p in ps})
     return (
-        "**planner.fmu is native**: its binary (`binaries/linux64/planner.so`) is the planner's "
-        "C++ core (`fmus/native/`) with the FMI 2.0 functions, and needs nothing of the host but "
-        "its C library (the C++ runtime is linked in; it exports only the `fmi2*` functions). Any "
-        "FMI 2.0 co-simulation host loads it as it is: unzip, `dlopen` the binary, pass the "
-        "`resources` folder's `file://` URI to `fmi2Instantiate` (the robots' planner defaults are "
-        "read from there). Its `terrain` and `footsteps` parameters take JSON text with the keys of "
-        "the scenario file's sections. A bad parameter makes `fmi2ExitInitializationMode` return "
-        "`fmi2Error`, and a failed step `fmi2DoStep`, each after a `logStatusError` message saying "
-        "what failed and where.\n\n"
-        "**mpc.fmu, kinematics.fmu and estimator.fmu are pythonfmu FMUs** (their C++ cores are not "
+        "**planner.fmu and mpc.fmu are native**: each binary (`binaries/linux64/planner.so`, "
+        "`mpc.so`) is the component's C++ core (`fmus/native/`) with the FMI 2.0 functions, and "
+        "needs nothing of the host but its C library (the C++ runtime is linked in; each exports "
+        "only the `fmi2*` functions). Any FMI 2.0 co-simulation host loads them as they are: unzip, "
+        "`dlopen` the binary, pass the `resources` folder's `file://` URI to `fmi2Instantiate` (the "
+        "robots' defaults are read from there). planner.fmu's `terrain` and `footsteps` parameters "
+        "take JSON text with the keys of the scenario file's sections; mpc.fmu's communication "
+        "step must be its sampling time `delta_s` (the default experiment's 0.01 s for HRP-4). A "
+        "bad parameter makes `fmi2ExitInitializationMode` return `fmi2Error`, and a failed step "
+        "`fmi2DoStep`, each after a `logStatusError` message saying what failed and where; the "
+        "instance then takes only `fmi2Reset`, `fmi2Terminate` and `fmi2FreeInstance`.\n\n"
+        "**kinematics.fmu and estimator.fmu are pythonfmu FMUs** (their C++ cores are not "
         "written yet): their binary (`binaries/linux64/<model>.so`) embeds a "
         f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
         "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "

@@ -142,6 +142,8 @@ def native_model_description(model_name: str, identifier: str, guid: str, descri
                canSerializeFMUstate="false", providesDirectionalDerivative="false")
     root.append(_unit_definitions(v.unit for v in variables if v.type == "Real"))
     SubElement(root, "LogCategories")
+    # HRP-4's control period: a host that takes the default experiment steps the MPC right
+    SubElement(root, "DefaultExperiment", startTime="0.0", stopTime="2.0", stepSize="0.01")
     SubElement(root.find("LogCategories"), "Category", name="logStatusError",
                description="a failed initialisation or step, with what failed")
     mv = SubElement(root, "ModelVariables")

@@ -29,10 +29,12 @@ from ismpc.fmus.fmi.model_description import native_model_description
 from ismpc.fmus.fmi.variables import FmiVar
 
 NATIVE_DIR = Path(__file__).resolve().parents[1] / "native"
-NATIVE_KINDS = ("planner",)
+NATIVE_KINDS = ("planner", "mpc")
 _DESCRIPTIONS = {
     "planner": ("Footstep planner: step timing from the velocity command, walk/run, ground "
                 "patches, CoM height under overhangs; outputs the plan window plan[i]"),
+    "mpc": ("Intrinsically Stable MPC for walking and running (two-stage VH-IP: QP-z on the "
+            "vertical force, QP-xy on ZMP and footsteps); one tick per step"),
 }
 
 
@@ -44,6 +46,22 @@ def fmi_headers_dir() -> Path:
     if not (folder / "fmi2Functions.h").is_file():
         raise ConfigError(f"FMPy's FMI 2.0 headers are not in {folder}: reinstall fmpy")
     return folder
+
+
+def cmeel_include_dir() -> Path:
+    """The include folder of the cmeel wheels (Eigen from cmeel-eigen, ProxSuite's headers from
+    proxsuite): <site-packages>/cmeel.prefix/include."""
+    import proxsuite
+
+    for parent in Path(proxsuite.__file__).resolve().parents:
+        if parent.name == "cmeel.prefix":
+            folder = parent / "include"
+            if (folder / "eigen3" / "Eigen" / "Dense").is_file() and \
+                    (folder / "proxsuite" / "proxqp" / "dense" / "dense.hpp").is_file():
+                return folder
+            break
+    raise ConfigError("the Eigen and ProxSuite headers are not in the cmeel.prefix of proxsuite: "
+                      "pip install cmeel-eigen proxsuite")
 
 
 def sources_hash() -> str:
@@ -75,7 +93,7 @@ def build_binaries(build_dir: Path, jobs: int = 2) -> dict[str, Path]:
                           "pip install cmake, and a g++ or clang++ (apt install g++)")
     build_dir = Path(build_dir)
     steps = ([cmake, "-S", str(NATIVE_DIR), "-B", str(build_dir), "-DCMAKE_BUILD_TYPE=Release",
-              f"-DFMI2_INCLUDE_DIR={fmi_headers_dir()}"],
+              f"-DFMI2_INCLUDE_DIR={fmi_headers_dir()}", f"-DCMEEL_INCLUDE_DIR={cmeel_include_dir()}"],
              [cmake, "--build", str(build_dir), "-j", str(jobs)])
     for cmd in steps:
         done = subprocess.run(cmd, capture_output=True, text=True)
@@ -145,7 +163,22 @@ def planner_defaults() -> dict[str, dict]:
 def _resources(kind: str) -> dict[str, bytes]:
     if kind == "planner":
         return {"planner_defaults.json": json.dumps(planner_defaults(), indent=1).encode()}
+    if kind == "mpc":
+        return {"mpc_defaults.json": json.dumps(mpc_defaults(), indent=1).encode()}
     return {}
+
+
+def mpc_defaults() -> dict[str, dict]:
+    """resources/mpc_defaults.json: every robot's MPC parameters (robot.yaml over the paper's) and
+    its standing CoM height (the CoM the MPC starts from when no measured CoM is connected)."""
+    from ismpc.robots import load_robot
+    from ismpc.robots.spec import ROBOT_NAMES
+
+    out = {}
+    for name in ROBOT_NAMES:
+        spec = load_robot(name)
+        out[name] = {"mpc": dataclasses.asdict(spec.mpc_params()), "com_height_m": spec.com_height_m}
+    return out
 
 
 def package_fmu(kind: str, so_path: Path, variables: tuple[FmiVar, ...], dest: Path) -> Path:
@@ -155,7 +188,7 @@ def package_fmu(kind: str, so_path: Path, variables: tuple[FmiVar, ...], dest: P
     xml = native_model_description(
         model_name=f"ismpc_{kind}", identifier=info.identifier, guid=info.guid,
         description=_DESCRIPTIONS[kind], variables=variables,
-        variable_step=kind == "planner")
+        variable_step=kind == "planner")   # the MPC ticks at its sampling time only
     dest = Path(dest)
     tmp = dest.with_suffix(".fmu.tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:

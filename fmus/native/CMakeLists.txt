@@ -37,7 +37,27 @@ add_library(ismpc_planner_core STATIC
   src/planner/explicit.cpp)
 target_include_directories(ismpc_planner_core PUBLIC include)
 
-add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp)
+# Eigen and ProxSuite (header-only) from the cmeel-eigen and proxsuite wheels
+set(CMEEL_INCLUDE_DIR "" CACHE PATH "cmeel.prefix/include of the Python environment (Eigen, ProxSuite)")
+if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/eigen3/Eigen/Dense" OR NOT EXISTS "${CMEEL_INCLUDE_DIR}/proxsuite/proxqp/dense/dense.hpp")
+  message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks eigen3/Eigen/Dense or proxsuite/proxqp/dense/dense.hpp")
+endif()
+add_library(ismpc_mpc_core STATIC
+  src/mpc/params.cpp
+  src/mpc/timeline.cpp
+  src/mpc/vertical.cpp
+  src/mpc/boxqp.cpp
+  src/mpc/activeset.cpp
+  src/mpc/proxqp.cpp
+  src/mpc/footsteps.cpp
+  src/mpc/horizontal.cpp
+  src/mpc/controller.cpp)
+target_include_directories(ismpc_mpc_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
+target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
+target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
+target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
+
+add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp src/fmi/plan_codec.cpp)
 target_include_directories(ismpc_fmi PUBLIC include "${FMI2_INCLUDE_DIR}")
 target_link_libraries(ismpc_fmi PUBLIC ismpc_planner_core)
 
@@ -51,3 +71,5 @@ function(ismpc_fmu name)
 endfunction()
 
 ismpc_fmu(planner fmi/planner_fmu.cpp)
+ismpc_fmu(mpc fmi/mpc_fmu.cpp)
+target_link_libraries(mpc PRIVATE ismpc_mpc_core)

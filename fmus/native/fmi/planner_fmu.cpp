@@ -17,10 +17,9 @@
 #include <cstdio>
 #include <map>
 #include <optional>
-#include <fstream>
-#include <sstream>
 
 #include "ismpc/fmi/json.hpp"
+#include "ismpc/fmi/plan_codec.hpp"
 #include "ismpc/fmi/slave.hpp"
 #include "ismpc/fmi/terrain_text.hpp"
 #include "ismpc/planner/explicit.hpp"
@@ -32,7 +31,6 @@ namespace {
 
 using planner::PlannerParams;
 
-constexpr int kPlanSize = 12;  // N_PLAN of ismpc/fmus/fmi/plan_codec.py
 constexpr double kWindowMarginS = 0.2;
 
 // planner_<field> parameters, in the table's order: field, type
@@ -45,13 +43,6 @@ const std::pair<const char*, Type> kSettings[] = {
     {"overhang_margin_steps", Type::integer}, {"first_support_side", Type::string},
     {"time_quantum_s", Type::real}, {"max_step_height_m", Type::real},
     {"friction_coefficient", Type::real}};
-
-const std::pair<const char*, Type> kPlanFields[] = {
-    {"x_m", Type::real}, {"y_m", Type::real}, {"z_m", Type::real}, {"yaw_rad", Type::real},
-    {"start_s", Type::real}, {"single_support_s", Type::real}, {"transition_s", Type::real},
-    {"mode", Type::integer}, {"com_height_m", Type::real}, {"side", Type::integer},
-    {"has_region", Type::boolean}, {"region_x_min_m", Type::real}, {"region_x_max_m", Type::real},
-    {"region_y_min_m", Type::real}, {"region_y_max_m", Type::real}, {"slope_rad", Type::real}};
 
 ModelInfo make_info() {
   ModelInfo info{"planner", "{8f0d2c1e-6a4b-4e59-b7d3-2c9a41f0e6b1}", {}};
@@ -70,23 +61,12 @@ ModelInfo make_info() {
   add("use_measured_feet", Type::boolean, Causality::input);
   for (const char* name : {"left_foot_x_m", "left_foot_y_m", "right_foot_x_m", "right_foot_y_m"})
     add(name, Type::real, Causality::input);
-  add("plan_count", Type::integer, Causality::output);
-  for (int i = 0; i < kPlanSize; ++i)
-    for (const auto& [field, type] : kPlanFields)
-      add("plan[" + std::to_string(i) + "]." + field, type, Causality::output);
+  add_plan_variables(v, Causality::output);
   add("window_truncated", Type::boolean, Causality::output);
   add("terrain_stop", Type::integer, Causality::output);
   for (const char* name : {"terrain_stop_x_m", "terrain_stop_y_m", "terrain_stop_value", "terrain_stop_limit"})
     add(name, Type::real, Causality::output);
   return info;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("cannot read " + path + ": is fmuResourceLocation the FMU's resources folder?");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 void set_field(PlannerParams& p, const std::string& name, const json::Value& value) {
@@ -150,7 +130,7 @@ class PlannerSlave final : public Slave {
 
  private:
   PlannerParams planner_params() const {
-    const json::Value defaults = json::Value::parse(read_file(resources_dir() + "/planner_defaults.json"));
+    const json::Value defaults = json::Value::parse(read_resource("planner_defaults.json"));
     const std::string& robot = string(refs_.at("robot"));
     const json::Value* values = defaults.find(robot);
     if (values == nullptr) {
@@ -213,23 +193,14 @@ class PlannerSlave final : public Slave {
   }
 
   void write(const Plan& window, const std::optional<planner::TerrainStop>& stop) {
-    const std::size_t count = std::min<std::size_t>(window.footsteps.size(), kPlanSize);
+    const std::size_t count = std::min<std::size_t>(window.footsteps.size(), static_cast<std::size_t>(kPlanSize));
     set_output(refs_["plan_count"], static_cast<double>(count));
-    constexpr std::size_t n_fields = std::size(kPlanFields);
     for (std::size_t i = 0; i < kPlanSize; ++i) {
-      double values[n_fields] = {};
-      if (i < count) {
-        const Footstep& f = window.footsteps[i];
-        const Region r = f.region.value_or(Region{0, 0, 0, 0});
-        const double all[n_fields] = {f.x_m, f.y_m, f.z_m, f.yaw_rad, f.start_s, f.single_support_s,
-                                      f.transition_s, static_cast<double>(f.mode), f.com_height_m,
-                                      static_cast<double>(f.side), f.region ? 1.0 : 0.0,
-                                      r.x_min_m, r.x_max_m, r.y_min_m, r.y_max_m, f.slope_rad};
-        std::copy(std::begin(all), std::end(all), values);
-      }
-      for (std::size_t k = 0; k < n_fields; ++k) set_output(plan0_ + i * n_fields + k, values[k]);
+      double values[kPlanFieldCount] = {};
+      if (i < count) encode_footstep(window.footsteps[i], values);
+      for (std::size_t k = 0; k < kPlanFieldCount; ++k) set_output(plan0_ + i * kPlanFieldCount + k, values[k]);
     }
-    set_output(refs_["window_truncated"], window.footsteps.size() > kPlanSize ? 1.0 : 0.0);
+    set_output(refs_["window_truncated"], window.footsteps.size() > static_cast<std::size_t>(kPlanSize) ? 1.0 : 0.0);
     set_output(refs_["terrain_stop"], stop ? static_cast<double>(stop->kind) : 0.0);
     const double stop_values[4] = {stop ? stop->x_m : 0.0, stop ? stop->y_m : 0.0,
                                    stop ? stop->value : 0.0, stop ? stop->limit : 0.0};

@@ -1,9 +1,13 @@
 #include "ismpc/fmi/slave.hpp"
 
+#include "ismpc/common/plan.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <exception>
+#include <fstream>
+#include <sstream>
 
 namespace ismpc::fmi {
 
@@ -52,6 +56,15 @@ fmi2Status Slave::error(const std::string& message) {
   state_ = State::error;
   log(fmi2Error, "logStatusError", instance_name_ + ": " + message);
   return fmi2Error;
+}
+
+std::string Slave::read_resource(const std::string& name) const {
+  const std::string path = resources_dir_ + "/" + name;
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read " + path + ": is fmuResourceLocation the FMU's resources folder?");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::size_t Slave::ref(const std::string& name) const {

@@ -70,8 +70,12 @@ class Slave {
   bool boolean(std::size_t vr) const { return reals_[vr] != 0.0; }
   const std::string& string(std::size_t vr) const { return strings_[vr]; }
   void set_output(std::size_t vr, double value) { reals_[vr] = value; }
+  // The values of consecutive Real, Integer and Boolean variables from vr on.
+  const double* values_from(std::size_t vr) const { return reals_.data() + vr; }
 
   const std::string& resources_dir() const { return resources_dir_; }
+  // The text of resources/<name>; ConfigError when it cannot be read.
+  std::string read_resource(const std::string& name) const;
   const std::string& instance_name() const { return instance_name_; }
   double start_s() const { return start_s_; }
 
