@@ -14,6 +14,8 @@ A footstep from `prev` to (x, y) is refused when
 The velocity planner moves such a footstep back toward the previous one until it is admissible
 (the robot then steps in place there) and reports the first refusal of each plan as a TerrainStop; `ismpc validate` runs the
 same checks over a scenario before anything is simulated.
+
+The C++ core runs the checks (fmus/native/src/planner/reach.cpp, through ismpc._native).
 """
 from __future__ import annotations
 
@@ -21,11 +23,11 @@ import math
 from dataclasses import dataclass
 
 from ismpc.fmus.common.plan import Footstep
-from ismpc.fmus.planner.elevation import ElevationMap, footprint_corners_m
+from ismpc.fmus.planner._convert import core, footstep_in, params_in
+from ismpc.fmus.planner.elevation import ElevationMap
 from ismpc.fmus.planner.params import PlannerParams
 
 STOP_KINDS = ("none", "riser", "overhang", "ramp", "gap")   # index: the planner FMU's terrain_stop code
-_TOL_M = 1e-9
 
 
 @dataclass(frozen=True)
@@ -73,51 +75,8 @@ def footstep_stop(prev: Footstep, x_m: float, y_m: float, yaw_rad: float,
                   elevation: ElevationMap, params: PlannerParams) -> TerrainStop | None:
     """Why the footstep after prev may not go to (x_m, y_m, yaw_rad); None when it may (or when
     its foot does not fit one surface: the caller's fitting handles that)."""
-    surface = elevation.footprint_surface(x_m, y_m, yaw_rad, params.foot_size_m)
-    if surface is None:
-        return None
-    z_m = surface.height_at_m(x_m)
-    rise_m = max((abs(top - z_m) for top in _tops_around_m(x_m, y_m, yaw_rad, elevation, params)),
-                 default=0.0)
-    rise_m = max(rise_m, abs(z_m - prev.z_m))
-    if rise_m > params.max_step_height_m + _TOL_M:
-        return TerrainStop("riser", x_m, y_m, rise_m, params.max_step_height_m)
-    max_slope_rad = math.atan(params.friction_coefficient)
-    if abs(surface.slope_rad) > max_slope_rad + 1e-12:
-        return TerrainStop("ramp", x_m, y_m, math.degrees(abs(surface.slope_rad)),
-                           math.degrees(max_slope_rad))
-    # the body reaches about a foot length ahead of and behind the feet (trunk, arms, knees): an
-    # overhang there must leave the lowest crouch room above the ground under it
-    reach_x_m, reach_y_m = params.foot_length_m, params.foot_width_m
-    box = (min(prev.x_m, x_m) - reach_x_m, max(prev.x_m, x_m) + reach_x_m,
-           min(prev.y_m, y_m) - reach_y_m, max(prev.y_m, y_m) + reach_y_m)
-    for o in elevation.overhangs:
-        if o.x_m[0] > box[1] or o.x_m[1] < box[0] or o.y_m[0] > box[3] or o.y_m[1] < box[2]:
-            continue
-        # the ground under the part of the overhang the body reaches (the footsteps' where none)
-        gx_m = min(max(0.5 * (o.x_m[0] + o.x_m[1]), box[0], o.x_m[0]), box[1], o.x_m[1])
-        gy_m = min(max(0.5 * (o.y_m[0] + o.y_m[1]), box[2], o.y_m[0]), box[3], o.y_m[1])
-        under = elevation.surface_at(gx_m, gy_m)
-        ground_m = under.height_at_m(gx_m) if under is not None else max(z_m, prev.z_m)
-        room_m = o.z_m[0] - ground_m - params.head_clearance_m   # as com_height.py caps it
-        if room_m < params.min_com_height_m - _TOL_M:
-            return TerrainStop("overhang", x_m, y_m, room_m, params.min_com_height_m)
-    return None
-
-
-def _tops_around_m(x_m: float, y_m: float, yaw_rad: float, elevation: ElevationMap,
-                   params: PlannerParams) -> list[float]:
-    """Ground heights around a foot, up to half a foot length ahead of and behind it: with the
-    knees bent the shin reaches past the toe, so a foot flush with a wall puts the shin on it."""
-    reach = (2.0 * params.foot_length_m, params.foot_width_m)
-    corners = footprint_corners_m(x_m, y_m, yaw_rad, reach)
-    points = list(corners) + [0.5 * (corners[0] + corners[1]), 0.5 * (corners[2] + corners[3])]
-    tops = []
-    for px, py in points:
-        surface = elevation.surface_at(float(px), float(py))
-        if surface is not None:
-            tops.append(surface.height_at_m(float(px)))
-    return tops
+    stop = core.footstep_stop(footstep_in(prev), x_m, y_m, yaw_rad, elevation.core, params_in(params))
+    return None if stop is None else TerrainStop(*stop)
 
 
 def last_admissible_m(prev: Footstep, target: tuple[float, float], back: tuple[float, float],
@@ -126,11 +85,6 @@ def last_admissible_m(prev: Footstep, target: tuple[float, float], back: tuple[f
     """Where the footstep goes instead of target: the first point from target toward back (the
     foot beside prev) where it fits one surface and is not refused, sampled every resolution_m;
     back when no point is."""
-    dx, dy = back[0] - target[0], back[1] - target[1]
-    n = max(1, int(math.ceil(math.hypot(dx, dy) / resolution_m)))
-    for i in range(1, n):
-        x_m, y_m = target[0] + dx * i / n, target[1] + dy * i / n
-        if (elevation.fits(x_m, y_m, yaw_rad, params.foot_size_m)
-                and footstep_stop(prev, x_m, y_m, yaw_rad, elevation, params) is None):
-                    return (float(x_m), float(y_m))
-    return back
+    point = core.last_admissible_m(footstep_in(prev), tuple(target), tuple(back), yaw_rad,
+                                   elevation.core, params_in(params), resolution_m)
+    return (point[0], point[1])

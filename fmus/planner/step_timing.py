@@ -1,10 +1,11 @@
-"""Step duration, length and gait mode from a commanded speed (paper section 6)."""
+"""Step duration, length and gait mode from a commanded speed (paper section 6); the C++ core
+(fmus/native/src/planner/stance.cpp, through ismpc._native) computes them."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from ismpc.fmus.common.plan import Mode
-
+from ismpc.fmus.planner._convert import core, params_in
 from ismpc.fmus.planner.params import PlannerParams
 
 
@@ -20,7 +21,8 @@ class StepTiming:
 
 
 def step_duration_s(speed_mps: float, params: PlannerParams) -> float:
-    """T = T_bar (alpha + v_bar) / (alpha + v), from Delta L = alpha Delta T (section 6)."""
+    """T = T_bar (alpha + v_bar) / (alpha + v), from Delta L = alpha Delta T (section 6), before
+    any rounding to params.time_quantum_s."""
     v = abs(speed_mps)
     return params.T_bar_s * (params.alpha + params.v_bar_mps) / (params.alpha + v)
 
@@ -31,16 +33,6 @@ def step_timing(speed_mps: float, params: PlannerParams) -> StepTiming:
     v = 0 gives stepping in place (L = 0) with T = T_bar (alpha + v_bar) / alpha. With
     params.time_quantum_s > 0 the duration and then the transition are rounded to multiples of
     it (at least one quantum each phase) and L = v T uses the rounded T, so L / T = v holds.
+    The C++ core computes it.
     """
-    v = abs(speed_mps)
-    duration_s = step_duration_s(v, params)
-    q = params.time_quantum_s
-    if q > 0:
-        duration_s = max(2, round(duration_s / q)) * q
-    transition_s = params.double_support_fraction * duration_s   # 20-40 % of the step
-    if q > 0:
-        transition_s = min(max(1, round(transition_s / q)), round(duration_s / q) - 1) * q
-    single_support_s = duration_s - transition_s
-    length_m = v * duration_s                                      # L = v T
-    mode: Mode = "run" if length_m > params.L_max_m else "walk"    # walk/run threshold L_max
-    return StepTiming(duration_s, length_m, single_support_s, transition_s, mode)
+    return StepTiming(*core.step_timing(speed_mps, params_in(params)))
