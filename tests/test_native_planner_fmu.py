@@ -1,8 +1,10 @@
-"""planner.fmu is native: a C++ binary with no Python in it, equal to the Python planner core.
+"""planner.fmu is native: a C++ binary with no Python in it, equal to the in-process planner.
 
-The reference is the Python core driven as the FMU drives its C++ twin (ismpc.fmus.planner:
-OnlinePlanner replanned at each step from the landed feet, the window from the support on, or
-an explicit plan with its support moved as it lands). Every output is compared to 1e-12.
+The reference is ismpc.fmus.planner driven as the FMU drives the core (OnlinePlanner replanned at
+each step from the landed feet, the window from the support on, or an explicit plan with its
+support moved as it lands). ismpc.fmus.planner binds the same C++ core (ismpc._native), so this
+checks the FMU's FMI layer (parameters, inputs, outputs, the online loop of planner_fmu.cpp)
+against the Python one. Every output is compared to 1e-12.
 """
 from __future__ import annotations
 
