@@ -387,3 +387,66 @@ def test_a_binary_without_the_fmi_functions_exits_4_naming_the_symbol(host, tmp_
     done = run_host(host, f"fmu fake {tmp_path / 'fake'} Fake guid\nrun 0 1 0.1\n", tmp_path)
     assert done.returncode == EXIT_LOAD, done.stderr
     assert "fmi2Instantiate" in done.stderr and "fake" in done.stderr
+
+
+@pytest.fixture(scope="module")
+def mpc_fmu(tmp_path_factory) -> Path:
+    """The project's mpc.fmu (zipped, native)."""
+    from ismpc.fmus.fmi.build import build_fmu
+
+    return build_fmu("mpc", tmp_path_factory.mktemp("mpc_fmu"))
+
+
+CHAIN_OUT = ["com_ref_x_m", "com_ref_y_m", "com_ref_z_m", "f_z_N", "zmp_y_m", "phase", "next_footstep_x_m"]
+
+
+def test_the_host_chains_the_native_planner_and_mpc_with_no_python(host, planner_fmu, mpc_fmu, tmp_path):
+    """planner.fmu -> mpc.fmu in the C host, with an environment holding no Python at all: the
+    plan window wired by name, the MPC on its own model, 3 s of walking at 0.3 m/s. Every row
+    equals the same chain stepped through FMPy in this process to 1e-12, and the gait is a
+    gait: the CoM moves forward at about 0.3 m/s once walking, its height goes from the standing
+    0.76 m (no measured CoM connected) to the plan's 0.70 m, f_z stays near m g, and the ZMP
+    swings from foot to foot."""
+    from fmpy import read_model_description
+    from test_fmu_support import FmpySlave
+
+    planner = unpack_fmu(planner_fmu, tmp_path / "planner")
+    mpc = unpack_fmu(mpc_fmu, tmp_path / "mpc")
+    assert not planner.is_pythonfmu and not mpc.is_pythonfmu
+    plan_names = [v.name for v in read_model_description(str(planner_fmu)).modelVariables
+                  if v.name == "plan_count" or v.name.startswith("plan[")]
+    spec = host_spec([planner, mpc], 0.0, 3.0, 0.01, set={"planner.vx_mps": 0.3},
+                     connect=[(f"planner.{n}", f"mpc.{n}") for n in plan_names],
+                     output=[f"mpc.{n}" for n in CHAIN_OUT])
+    done = run_host(host, spec, tmp_path, env={"PATH": "/usr/bin:/bin"})
+    assert done.returncode == 0, done.stderr[-3000:]
+    out = parse_host_csv(done.stdout)
+
+    # the same chain through FMPy, stepped in the host's order (planner, then its outputs to
+    # the MPC, then the MPC), rows after each step
+    p, m = FmpySlave(planner_fmu, values={"vx_mps": 0.3}), FmpySlave(mpc_fmu)
+    p.initialise()
+    m.initialise()
+    rows = [m.get(CHAIN_OUT)]
+    for k in range(300):
+        t = k * 0.01
+        p.step(t, 0.01)
+        m.set(dict(zip(plan_names, p.get(plan_names))))
+        m.step(t, 0.01)
+        rows.append(m.get(CHAIN_OUT))
+    p.close()
+    m.close()
+    ref = np.array(rows, dtype=float)
+    assert len(out["time"]) == len(ref) == 301
+    for j, n in enumerate(CHAIN_OUT):
+        np.testing.assert_allclose(out[f"mpc.{n}"], ref[:, j], rtol=0, atol=1e-12, err_msg=n)
+
+    x, z, fz, zy = (out[f"mpc.{n}"] for n in ("com_ref_x_m", "com_ref_z_m", "f_z_N", "zmp_y_m"))
+    t = out["time"]
+    late = t >= 2.0
+    speed = (x[-1] - x[t >= 2.0][0]) / (t[-1] - 2.0)
+    assert 0.2 < speed < 0.4, speed
+    assert abs(z[0] - 0.76) < 1e-3 and np.max(np.abs(z[late] - 0.70)) < 1e-3
+    mg = 38.06 * 9.81
+    assert np.all(np.abs(fz[1:] - mg) < 0.2 * mg)
+    assert zy[late].max() > 0.05 and zy[late].min() < -0.05          # feet at +-0.125 m

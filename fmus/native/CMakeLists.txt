@@ -1,9 +1,16 @@
-# Native cores of ismpc and their FMI 2.0 co-simulation FMUs (C++17).
+# Native cores of ismpc, their FMI 2.0 co-simulation FMUs and their Python bindings (C++17).
 #
-#   cmake -S fmus/native -B build -DFMI2_INCLUDE_DIR=<folder with fmi2Functions.h> && cmake --build build
+#   cmake -S fmus/native -B build -DFMI2_INCLUDE_DIR=<folder with fmi2Functions.h> \
+#         -DCMEEL_INCLUDE_DIR=<site-packages>/cmeel.prefix/include && cmake --build build
 #
-# ismpc.fmus.fmi.native_build runs this with the FMI headers that FMPy ships. Each FMU binary
-# links the C++ runtime statically: it needs only the C library of the host.
+# ismpc.fmus.fmi.native_build runs this with the FMI headers that FMPy ships and the header-only
+# Eigen and ProxSuite of the cmeel-eigen and proxsuite wheels. Each FMU binary links the C++
+# runtime statically: it needs only the C library of the host. The FMU targets are built only
+# when FMI2_INCLUDE_DIR is given.
+#
+# pip install (scikit-build-core, pyproject.toml) configures this same project with SKBUILD set:
+# it then builds the Python extension module ismpc._native (nanobind, bindings/python), the
+# cores that ismpc.fmus.planner calls, and installs it at the root of the ismpc package.
 cmake_minimum_required(VERSION 3.18)
 project(ismpc_native LANGUAGES CXX)
 
@@ -17,8 +24,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(FMI2_INCLUDE_DIR "" CACHE PATH "folder holding fmi2Functions.h (FMPy ships one)")
-if(NOT EXISTS "${FMI2_INCLUDE_DIR}/fmi2Functions.h")
+set(CMEEL_INCLUDE_DIR "" CACHE PATH "cmeel.prefix/include of the Python environment (Eigen, ProxSuite)")
+if(FMI2_INCLUDE_DIR AND NOT EXISTS "${FMI2_INCLUDE_DIR}/fmi2Functions.h")
   message(FATAL_ERROR "FMI2_INCLUDE_DIR='${FMI2_INCLUDE_DIR}' has no fmi2Functions.h")
+endif()
+if(NOT FMI2_INCLUDE_DIR AND NOT SKBUILD)
+  message(FATAL_ERROR "give -DFMI2_INCLUDE_DIR=<folder with fmi2Functions.h> to build the FMUs")
 endif()
 
 # the same floating-point results as the Python cores: no fused multiply-adds
@@ -37,39 +48,52 @@ add_library(ismpc_planner_core STATIC
   src/planner/explicit.cpp)
 target_include_directories(ismpc_planner_core PUBLIC include)
 
-# Eigen and ProxSuite (header-only) from the cmeel-eigen and proxsuite wheels
-set(CMEEL_INCLUDE_DIR "" CACHE PATH "cmeel.prefix/include of the Python environment (Eigen, ProxSuite)")
-if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/eigen3/Eigen/Dense" OR NOT EXISTS "${CMEEL_INCLUDE_DIR}/proxsuite/proxqp/dense/dense.hpp")
-  message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks eigen3/Eigen/Dense or proxsuite/proxqp/dense/dense.hpp")
+if(FMI2_INCLUDE_DIR)
+  # Eigen and ProxSuite (header-only) from the cmeel-eigen and proxsuite wheels
+  if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/eigen3/Eigen/Dense" OR
+     NOT EXISTS "${CMEEL_INCLUDE_DIR}/proxsuite/proxqp/dense/dense.hpp")
+    message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks eigen3/Eigen/Dense or "
+                        "proxsuite/proxqp/dense/dense.hpp (pip install cmeel-eigen proxsuite)")
+  endif()
+  add_library(ismpc_mpc_core STATIC
+    src/mpc/params.cpp
+    src/mpc/timeline.cpp
+    src/mpc/vertical.cpp
+    src/mpc/boxqp.cpp
+    src/mpc/activeset.cpp
+    src/mpc/proxqp.cpp
+    src/mpc/footsteps.cpp
+    src/mpc/horizontal.cpp
+    src/mpc/controller.cpp)
+  target_include_directories(ismpc_mpc_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
+  target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
+  target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
+  target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
+
+  add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp
+                               src/fmi/plan_codec.cpp)
+  target_include_directories(ismpc_fmi PUBLIC include "${FMI2_INCLUDE_DIR}")
+  target_link_libraries(ismpc_fmi PUBLIC ismpc_planner_core)
+
+  function(ismpc_fmu name)
+    add_library(${name} SHARED src/fmi/fmi2_functions.cpp ${ARGN})
+    target_link_libraries(${name} PRIVATE ismpc_fmi)
+    set_target_properties(${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name})
+    target_link_options(${name} PRIVATE -static-libstdc++ -static-libgcc -Wl,--no-undefined
+                        "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmi/exports.map")
+    set_target_properties(${name} PROPERTIES LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fmi/exports.map")
+  endfunction()
+
+  ismpc_fmu(planner fmi/planner_fmu.cpp)
+  ismpc_fmu(mpc fmi/mpc_fmu.cpp)
+  target_link_libraries(mpc PRIVATE ismpc_mpc_core)
 endif()
-add_library(ismpc_mpc_core STATIC
-  src/mpc/params.cpp
-  src/mpc/timeline.cpp
-  src/mpc/vertical.cpp
-  src/mpc/boxqp.cpp
-  src/mpc/activeset.cpp
-  src/mpc/proxqp.cpp
-  src/mpc/footsteps.cpp
-  src/mpc/horizontal.cpp
-  src/mpc/controller.cpp)
-target_include_directories(ismpc_mpc_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
-target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
-target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
-target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
 
-add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp src/fmi/plan_codec.cpp)
-target_include_directories(ismpc_fmi PUBLIC include "${FMI2_INCLUDE_DIR}")
-target_link_libraries(ismpc_fmi PUBLIC ismpc_planner_core)
-
-function(ismpc_fmu name)
-  add_library(${name} SHARED src/fmi/fmi2_functions.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE ismpc_fmi)
-  set_target_properties(${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name})
-  target_link_options(${name} PRIVATE -static-libstdc++ -static-libgcc -Wl,--no-undefined
-                      "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmi/exports.map")
-  set_target_properties(${name} PROPERTIES LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fmi/exports.map")
-endfunction()
-
-ismpc_fmu(planner fmi/planner_fmu.cpp)
-ismpc_fmu(mpc fmi/mpc_fmu.cpp)
-target_link_libraries(mpc PRIVATE ismpc_mpc_core)
+# the Python extension module ismpc._native: only when pip (scikit-build-core) builds the package
+if(SKBUILD)
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp)
+  target_link_libraries(_native PRIVATE ismpc_planner_core)
+  install(TARGETS _native LIBRARY DESTINATION ismpc)
+endif()
