@@ -95,19 +95,21 @@ def test_the_kinematics_fmu_applies_the_running_stabiliser_as_in_process():
     assert max(offsets) > 1e-3 and not plant.state().fallen
 
 
-def test_ismpc_run_through_the_native_fmus_stays_close_to_the_in_process_run(tmp_path):
-    """3.2 s of paper 7.2 through the runner (PyBullet), by both routes: the native planner and
-    MPC FMUs (C++) against their Python cores in-process, with the kinematics and the estimator
-    the same in both. The two MPCs differ by roundings (1e-15 m in the CoM prediction, 1e-12 N
-    in f_z), which the physics grows: through the weight shift and the first steps (2 s) the
-    routes stay within 1e-12 m (CoM) and 2e-12 rad (joints); the first running steps (from
-    2.4 s: flights, contacts made and broken, and on their supports the running stabiliser and
-    the heading correction fed by the measured CoP and sole yaws) grow it to 8e-5 m in the
-    CoM, 0.32 N in f_z and 5e-4 rad in the joints by 3.2 s (measured; bounds 3x that)."""
+def test_ismpc_run_through_the_fmus_is_the_in_process_run_to_the_bit(tmp_path):
+    """3.2 s of paper 7.2 through the runner (PyBullet, the MPC on its own model), by both
+    routes: the FMUs run the same cores (the native planner and MPC the C++ ones the in-process
+    route calls through ismpc._native) on the same values, each tick at the
+    time the runner gives it (t = round(k delta, 9), which k delta misses by its last bit at
+    some k, 0.35 s the first), so the two runs' MPC outputs, joint targets and plant states are
+    equal to the bit. The physics grows a difference of one rounding: through the weight shift
+    and the first step it is 1e-6 m in the CoM at 1 s, and the run falls at its end. The time
+    compared reaches the first running steps (from 2.4 s): flights, and on their supports the
+    running stabiliser and the heading correction fed by the measured CoP and sole yaws."""
     from ismpc.orchestrator.log.mcap_log import read_log
     from ismpc.orchestrator.runner import run_scenario
 
-    seconds = 3.2
+    seconds, delta = 3.2, 0.01
+    assert any(k * delta != round(k * delta, 9) for k in range(int(round(seconds / delta))))
     scenario = replace(load_scenario(RUN_FLAT), duration_s=seconds)
     logs = {}
     for route in ("inprocess", "fmu"):
@@ -115,19 +117,12 @@ def test_ismpc_run_through_the_native_fmus_stays_close_to_the_in_process_run(tmp
         assert result.summary["status"] == "completed"
         logs[route] = read_log(result.run_dir / "log.mcap")
     a, b = logs["inprocess"], logs["fmu"]
-
-    def values(v):
-        return np.array([v[k] for k in sorted(v)], float) if isinstance(v, dict) else np.asarray(v, float)
-
-    # (topic, field, bound through 2 s, bound to the end)
-    checked = (("/mpc/output", "com_position_m", 1e-11, 3e-4), ("/mpc/output", "com_velocity_mps", 1e-10, 5e-3),
-               ("/mpc/output", "f_z_N", 1e-9, 1.0), ("/kinematics/command", "joint_targets_rad", 1e-10, 2e-3),
-               ("/plant/state", "com_position_m", 1e-11, 3e-4), ("/plant/state", "joint_positions_rad", 1e-10, 2e-3))
-    for topic, name, early, late in checked:
+    checked = {"/mpc/output": ("com_position_m", "com_velocity_mps", "zmp_m", "f_z_N", "phase_time_left_s"),
+               "/kinematics/command": ("joint_targets_rad",),
+               "/plant/state": ("com_position_m", "com_velocity_mps", "joint_positions_rad")}
+    for topic, names in checked.items():
         assert len(a[topic]) == len(b[topic]) == 320
         for (ta, pa), (tb, pb) in zip(a[topic], b[topic]):
-            assert ta == tb
-            diff = np.nanmax(np.abs(values(pa[name]) - values(pb[name])))
-            assert diff <= (early if ta <= 2.0 else late), (topic, name, ta, diff)
+            assert ta == tb and all(pa[n] == pb[n] for n in names), (topic, ta)
     # the compared time holds the first step and the first running steps with their flights
     assert {p["phase"] for _, p in a["/mpc/output"]} == {"double", "single", "flight"}

@@ -117,7 +117,8 @@ def test_unknown_solver_is_a_clear_error():
 
 
 def _closed_loop_xy_problems(plan, duration_s, pushes=()):
-    """Every QP-xy problem (QP-x and QP-y, or the coupled one) a closed loop builds."""
+    """Every QP-xy problem (QP-x and QP-y, or the coupled one) a closed loop of the Python
+    implementation builds."""
     from ismpc.fmus.mpc import controller
 
     problems = []
@@ -128,10 +129,12 @@ def _closed_loop_xy_problems(plan, duration_s, pushes=()):
         return real(self, hp)
 
     controller.IsMpc._solve_xy = spy
+    controller.IsMpc.use_native_core = False
     try:
         mp.closed_loop(plan, P, duration_s, pushes=pushes)
     finally:
         controller.IsMpc._solve_xy = real
+        controller.IsMpc.use_native_core = True
     return problems
 
 

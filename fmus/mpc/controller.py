@@ -1,4 +1,10 @@
-"""IS-MPC tick: QP-z, then QP-xy with lambda from QP-z, then the first inputs (paper section 5)."""
+"""IS-MPC tick: QP-z, then QP-xy with lambda from QP-z, then the first inputs (paper section 5).
+
+With the default solver ("proxqp": exact active sets, ProxQP when they do not settle) the tick is
+the C++ core's (ismpc._native.mpc, fmus/native/src/mpc: the same core as mpc.fmu); with any
+other qpsolvers solver, the Python implementation below (the reference path of the tests and
+the solver comparisons of `ismpc bench`).
+"""
 from __future__ import annotations
 
 import time
@@ -73,8 +79,21 @@ class MpcState:
 class IsMpc:
     """The two-stage IS-MPC. step() is one tick at t_k; the plan covers at least the preview horizon."""
 
+    # the default solver's tick runs in the C++ core; False: the Python implementation (a
+    # reference path for the tests, which set it on a subclass or for the time of a check)
+    use_native_core = True
+
     def __init__(self, params: MpcParams) -> None:
         self.params = params
+        self._native = None
+        if params.solver == "proxqp" and self.use_native_core:
+            from dataclasses import asdict
+
+            from ismpc._native import mpc as core
+
+            self._native = core.IsMpc(asdict(params))
+            self.state = MpcState()
+            return
         self.vmodel = VerticalModel(params)
         # QP-z has box constraints only; its solution moves too much between ticks for a
         # warm start to help, and 1e-7 in f_z / (m g) is far below a newton
@@ -83,10 +102,36 @@ class IsMpc:
         self.state = MpcState()
 
     def reset(self) -> None:
-        self.state = MpcState()
+        self.__init__(self.params)
+
+    def _native_step(self, t_s: float, com: ComState, plan: Plan,
+                     swing_foot_xy: np.ndarray | None) -> MpcOutput:
+        from ismpc.fmus.planner._convert import plan_in
+
+        swing = None if swing_foot_xy is None else (float(swing_foot_xy[0]), float(swing_foot_xy[1]))
+        d = self._native.step(float(t_s), [float(x) for x in com.position_m],
+                              [float(x) for x in com.velocity_mps], plan_in(plan), swing)
+        st = self.state
+        st.fallbacks, st.ticks = self._native.fallbacks, self._native.ticks
+        st.tick_ms.append(d["tick_ms"])
+        arr = np.array
+        return MpcOutput(
+            t_s=t_s, com_position_m=arr(d["com_position_m"]), com_velocity_mps=arr(d["com_velocity_mps"]),
+            com_acceleration_mps2=arr(d["com_acceleration_mps2"]), zmp_m=arr(d["zmp_m"]),
+            f_z_N=d["f_z_N"], lambda_1ps2=d["lambda_1ps2"], com_height_ref_m=d["com_height_ref_m"],
+            footsteps_m=arr(d["footsteps_m"]).reshape(-1, 4),
+            footstep_indices=arr(d["footstep_indices"], dtype=np.int64),
+            next_footstep_index=d["next_footstep_index"], phase=d["phase"],
+            support_side=d["support_side"], phase_time_left_s=d["phase_time_left_s"],
+            qp_z_status=d["qp_z_status"], qp_xy_status=d["qp_xy_status"], fallback=d["fallback"],
+            qp_z_ms=d["qp_z_ms"], qp_xy_ms=d["qp_xy_ms"], tick_ms=d["tick_ms"],
+            zmp_prediction_m=arr(d["zmp_prediction_m"]).reshape(-1, 2),
+            z_prediction_m=arr(d["z_prediction_m"]))
 
     def step(self, t_s: float, com: ComState, plan: Plan,
              swing_foot_xy: np.ndarray | None = None) -> MpcOutput:
+        if self._native is not None:
+            return self._native_step(t_s, com, plan, swing_foot_xy)
         t0 = time.perf_counter()
         p, st = self.params, self.state
         C, g, m = p.C, p.gravity_mps2, p.mass_kg

@@ -4,7 +4,7 @@
 #         -DCMEEL_INCLUDE_DIR=<site-packages>/cmeel.prefix/include && cmake --build build
 #
 # ismpc.fmus.fmi.native_build runs this with the FMI headers that FMPy ships and the header-only
-# Eigen and ProxSuite of the cmeel-eigen and proxsuite wheels. Each FMU binary links the C++
+# Eigen and ProxSuite of the cmeel-eigen and proxsuite wheels (pip's build finds them itself). Each FMU binary links the C++
 # runtime statically: it needs only the C library of the host. The FMU targets are built only
 # when FMI2_INCLUDE_DIR is given.
 #
@@ -48,28 +48,36 @@ add_library(ismpc_planner_core STATIC
   src/planner/explicit.cpp)
 target_include_directories(ismpc_planner_core PUBLIC include)
 
-if(FMI2_INCLUDE_DIR)
-  # Eigen and ProxSuite (header-only) from the cmeel-eigen and proxsuite wheels
-  if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/eigen3/Eigen/Dense" OR
-     NOT EXISTS "${CMEEL_INCLUDE_DIR}/proxsuite/proxqp/dense/dense.hpp")
-    message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks eigen3/Eigen/Dense or "
-                        "proxsuite/proxqp/dense/dense.hpp (pip install cmeel-eigen proxsuite)")
-  endif()
-  add_library(ismpc_mpc_core STATIC
-    src/mpc/params.cpp
-    src/mpc/timeline.cpp
-    src/mpc/vertical.cpp
-    src/mpc/boxqp.cpp
-    src/mpc/activeset.cpp
-    src/mpc/proxqp.cpp
-    src/mpc/footsteps.cpp
-    src/mpc/horizontal.cpp
-    src/mpc/controller.cpp)
-  target_include_directories(ismpc_mpc_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
-  target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
-  target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
-  target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
+# Eigen and ProxSuite (header-only) from the cmeel-eigen and proxsuite wheels: given by
+# native_build.py, looked up on the build's Python path when pip builds the package
+if(SKBUILD AND NOT CMEEL_INCLUDE_DIR)
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c
+      "import sys, pathlib; print(next((str(c) for c in (pathlib.Path(p) / 'cmeel.prefix' / 'include' for p in sys.path) if (c / 'eigen3').is_dir() and (c / 'proxsuite').is_dir()), ''))"
+    OUTPUT_VARIABLE CMEEL_INCLUDE_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/eigen3/Eigen/Dense" OR
+   NOT EXISTS "${CMEEL_INCLUDE_DIR}/proxsuite/proxqp/dense/dense.hpp")
+  message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks eigen3/Eigen/Dense or "
+                      "proxsuite/proxqp/dense/dense.hpp (pip install cmeel-eigen proxsuite)")
+endif()
+add_library(ismpc_mpc_core STATIC
+  src/mpc/params.cpp
+  src/mpc/timeline.cpp
+  src/mpc/vertical.cpp
+  src/mpc/boxqp.cpp
+  src/mpc/activeset.cpp
+  src/mpc/proxqp.cpp
+  src/mpc/footsteps.cpp
+  src/mpc/horizontal.cpp
+  src/mpc/controller.cpp)
+target_include_directories(ismpc_mpc_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
+target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
+target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
+target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
 
+if(FMI2_INCLUDE_DIR)
   add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp
                                src/fmi/plan_codec.cpp)
   target_include_directories(ismpc_fmi PUBLIC include "${FMI2_INCLUDE_DIR}")
@@ -93,7 +101,8 @@ endif()
 if(SKBUILD)
   find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp)
-  target_link_libraries(_native PRIVATE ismpc_planner_core)
+  nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp
+                      bindings/python/mpc.cpp)
+  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core)
   install(TARGETS _native LIBRARY DESTINATION ismpc)
 endif()

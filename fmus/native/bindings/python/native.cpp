@@ -11,6 +11,7 @@
 namespace nb = nanobind;
 
 void bind_planner(nb::module_& m);
+void bind_mpc(nb::module_& m);
 
 namespace {
 
@@ -22,7 +23,8 @@ void raise_ismpc_error(const char* name, const char* what) {
 }  // namespace
 
 NB_MODULE(_native, m) {
-  m.doc() = "The C++ cores of ismpc (fmus/native): the footstep planner (submodule planner)";
+  m.doc() = "The C++ cores of ismpc (fmus/native): the footstep planner (submodule planner) and the "
+            "IS-MPC (submodule mpc)";
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
       std::rethrow_exception(p);
@@ -34,4 +36,6 @@ NB_MODULE(_native, m) {
   });
   nb::module_ planner = m.def_submodule("planner", "The footstep planner core (paper section 6)");
   bind_planner(planner);
+  nb::module_ mpc = m.def_submodule("mpc", "The two-stage IS-MPC core (paper sections 3, 5, 9)");
+  bind_mpc(mpc);
 }

@@ -115,6 +115,13 @@ MpcOutput IsMpc::step(double t_s, const ComState& com, const Plan& plan, const d
   out.fallback = xs.fallback;
   out.qp_z_ms = zsol.solve_ms;
   out.qp_xy_ms = xs.ms;
+  out.zmp_prediction_m.resize(C, 2);
+  for (int i = 0; i < C; ++i) {
+    const bool flight = tl.flight[static_cast<std::size_t>(i)];
+    out.zmp_prediction_m(i, 0) = flight ? nan : x_sol[i];
+    out.zmp_prediction_m(i, 1) = flight ? nan : x_sol[n1 + i];
+  }
+  out.z_prediction_m = vpred.z_m;
   out.tick_ms = ms_since(t0);
   return out;
 }

@@ -28,6 +28,8 @@ struct MpcOutput {
   int next_footstep_index = 0;
   std::string phase, support_side, qp_z_status, qp_xy_status, fallback;
   double phase_time_left_s = 0, qp_z_ms = 0, qp_xy_ms = 0, tick_ms = 0;
+  Eigen::MatrixXd zmp_prediction_m;  // (C, 2) ZMP samples over the control horizon (NaN in flight)
+  Eigen::VectorXd z_prediction_m;    // (C+1) CoM height prediction
 };
 
 class IsMpc {
