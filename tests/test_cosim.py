@@ -29,6 +29,7 @@ from ismpc.orchestrator.scenario.load import load_scenario, parse_scenario
 DELTA_S = 0.01
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 SCENARIO_FILES = sorted(SCENARIOS.glob("*.yaml")) + sorted((SCENARIOS / "paper").glob("*.yaml"))
+ALL_SCENARIO_FILES = SCENARIO_FILES + sorted((SCENARIOS / "general").glob("*.yaml"))
 # seconds compared per file: the first 4 s, or past what happens later (a push at 5.0 s, a
 # command change at 4.0 s, the OP3 walking under its overhang and on past it)
 SECONDS = {"hrp4_push_walk": 5.3, "run_ramps": 4.5, "op3_experiment": 10.0}
@@ -325,6 +326,30 @@ def test_every_scenario_file_runs_alike_through_the_fmus(path):
     assert len(replans) == sum(r for _, r, _ in rows) == inproc.planner.replans
     if cfg.scenario.command is not None:
         assert len(replans) >= 2
+
+
+@pytest.mark.parametrize("path", ALL_SCENARIO_FILES, ids=lambda p: p.stem)
+def test_every_scenario_file_runs_alike_on_the_native_and_the_python_mpc(path, monkeypatch):
+    """The C++ MPC (what runs) against the Python implementation it was ported from, on the point
+    mass over the first seconds of every scenario file: the CoM to 1e-9 m, the ZMP, f_z and
+    the phases tick by tick, the same fallbacks."""
+    from ismpc.fmus.mpc import controller
+
+    cfg = resolve(load_scenario(path))
+    seconds = SECONDS.get(path.stem, 4.0)
+    native = InProcessChain(cfg)
+    assert native.mpc._native is not None
+    got, rows = _run(native, cfg, seconds)
+    monkeypatch.setattr(controller.IsMpc, "use_native_core", False)
+    python = InProcessChain(cfg)
+    assert python.mpc._native is None
+    ref, ref_rows = _run(python, cfg, seconds)
+    assert np.max(np.abs(got - ref)) <= 1e-9
+    assert native.mpc.state.fallbacks == python.mpc.state.fallbacks
+    for (a, _, _), (b, _, _) in zip(ref_rows, rows):
+        assert (a.phase, a.support_side, a.fallback) == (b.phase, b.support_side, b.fallback), a.t_s
+        assert abs(a.f_z_N - b.f_z_N) <= 1e-6 and np.allclose(a.zmp_m, b.zmp_m, atol=1e-9, equal_nan=True)
+        assert np.max(np.abs(a.footsteps_m - b.footsteps_m)) <= 1e-9
 
 
 def test_the_in_process_planner_knows_only_the_commands_received():
