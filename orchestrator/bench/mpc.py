@@ -1,5 +1,9 @@
 """MPC tick benchmark: IsMpc.step over a running plan, closed on the VH-IP point mass.
 
+"proxqp" is the C++ core (ismpc._native.mpc, as in mpc.fmu); "proxqp-python" the same solver in
+the MPC's Python implementation, the core before the port, measured beside it; every other
+solver runs in the Python implementation through qpsolvers.
+
 For each robot and QP solver the loop is the paper's own (the plant integrates
 the model exactly with the MPC's first inputs, ismpc.fmus.mpc.VhipPlant); the
 wall time of each step() (sampling the plan, building and solving QP-z and
@@ -25,14 +29,23 @@ from ismpc.orchestrator.bench.case import RunningCase, delta_ratios, running_cas
 
 DEFAULT_SOLVER = "proxqp"
 REFERENCE_SOLVER = "proxqp"
+# the default solver in the MPC's Python implementation: the core before its C++ port, measured
+# beside it in the same run
+PYTHON_DEFAULT = "proxqp-python"
+
+
+class _PythonIsMpc(IsMpc):
+    use_native_core = False
 
 
 def available_solvers() -> list[str]:
-    """"proxqp" (the kept warm-started ProxQP workspace) first, then every other solver that
-    qpsolvers finds installed, sorted."""
+    """"proxqp" (the C++ core: exact active sets, then its kept ProxQP workspace) first, the same
+    in the Python implementation ("proxqp-python"), then every other solver that qpsolvers finds
+    installed (the Python implementation), sorted."""
     import qpsolvers
 
-    return [DEFAULT_SOLVER] + sorted(s for s in qpsolvers.available_solvers if s != DEFAULT_SOLVER)
+    return [DEFAULT_SOLVER, PYTHON_DEFAULT] + sorted(s for s in qpsolvers.available_solvers
+                                                     if s != DEFAULT_SOLVER)
 
 
 @dataclass(frozen=True)
@@ -60,8 +73,9 @@ def run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:
 
 
 def _run_mpc_loop(case: RunningCase, solver: str) -> MpcLoop:
-    params = case.params.with_overrides({"solver": solver})
-    mpc, plant, plan = IsMpc(params), case.plant(), case.plan
+    cls = _PythonIsMpc if solver == PYTHON_DEFAULT else IsMpc
+    params = case.params.with_overrides({"solver": DEFAULT_SOLVER if solver == PYTHON_DEFAULT else solver})
+    mpc, plant, plan = cls(params), case.plant(), case.plan
     n, delta_s = case.total_ticks, params.delta_s
     wall, cpu, qz, qxy, core = (np.empty(n) for _ in range(5))
     com = np.empty((n, 3))
@@ -93,7 +107,8 @@ def mpc_row(case: RunningCase, solver: str, loop: MpcLoop, reference: MpcLoop | 
                                                  - loop.qp_xy_ms[m])), 6),
         "fallbacks": int(loop.fallbacks),
         # default path: ticks whose QP-xy the active-set solver left to ProxQP
-        "xy_proxqp_ticks": sum("PROXQP" in st for st in loop.xy_status[m]) if solver == "proxqp" else None,
+        "xy_proxqp_ticks": (sum("PROXQP" in st for st in loop.xy_status[m])
+                            if solver in (DEFAULT_SOLVER, PYTHON_DEFAULT) else None),
         "delta_ms": case.delta_ms,
     })
     row.update(delta_ratios(row, case.delta_ms))

@@ -119,6 +119,9 @@ def check_fmu_parameters(cfg: RunConfig) -> None:
     problems += [f"planner.{d}" for d in _differences(cfg.planner, planner, _PLANNER_FREE)]
     mpc = fmi_mpc_io.mpc_params(_with_inputs(fmi_mpc_io.VARIABLES, mpc_parameters(cfg)))
     problems += [f"mpc.{d}" for d in _differences(cfg.mpc, mpc)]
+    if cfg.mpc.solver != "proxqp":
+        problems.append(f"mpc.solver = {cfg.mpc.solver!r}: the native mpc.fmu solves with proxqp only "
+                        f"(the other solvers run in the MPC's Python implementation)")
     if terrain_from_text(terrain_to_text(cfg.scenario.terrain)) != cfg.scenario.terrain:
         problems.append("terrain: its text form (the planner's String parameter) does not read back equal")
     if problems:

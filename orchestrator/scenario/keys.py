@@ -242,7 +242,7 @@ _MPC_INFO: dict[str, tuple[str, Number | Integer | None]] = {
     "friction_coefficient": ("friction coefficient mu used on tilted patches (section 9)",
                              POSITIVE),
     "max_footsteps": ("adaptable footsteps F in the control horizon, >= 1", Integer(minimum=1)),
-    "solver": ("QP solver: proxqp or any installed qpsolvers name", None),
+    "solver": ("QP solver: proxqp (the C++ core, the only one of mpc.fmu) or any installed qpsolvers name (the Python implementation: --controllers inprocess)", None),
     "footstep_adaptation": ("false pins the footsteps to the plan", None),
     "gravity_mps2": ("gravity acceleration in m/s^2", POSITIVE),
 }
