@@ -208,7 +208,7 @@ def test_planner_and_kinematics_run_in_libcosim_as_in_fmpy(fmu_dir):
         s.step(k * H_S, H_S)
         ref.append(s.get(real_plan))
     s.close()
-    assert np.max(np.abs(got - np.array(ref))) <= 1e-9
+    assert np.max(np.abs(got - np.array(ref))) <= 1e-12      # the native planner: the same numbers
 
     q_names = [f"q[{i}]" for i in range(24)]
     kin_values = {**encode_plan(walking_plan()), "com_ref_z_m": 0.70}

@@ -71,7 +71,7 @@ def test_libcosim_run_matches_fmpy(fmu_dir, fmpy_run):
         assert execution.step(1)
         rows.append(observer.last_real_values(index, [refs[n] for n in COM_ALL]))
     assert execution.status().current_time == STEPS * int(round(DELTA_S * 1e9))
-    assert np.max(np.abs(np.array(rows) - fmpy_run)) <= 1e-9
+    assert np.max(np.abs(np.array(rows) - fmpy_run)) <= 1e-12       # the same binary: the same numbers
 
 
 def test_invalid_robot_is_an_error_at_initialisation_and_every_step_fails(fmu_dir):
