@@ -202,21 +202,29 @@ def test_start_values_simulate(planner_fmu):
 @pytest.mark.skipif(shutil.which("valgrind") is None or shutil.which("cc") is None,
                     reason="needs valgrind and a C compiler")
 def test_the_c_host_loads_runs_and_unloads_it_with_no_memory_error_or_leak(planner_fmu, tmp_path):
-    """The plain C host under valgrind: 3 s of running at 1.2 m/s, then fmi2FreeInstance and
-    dlclose. No invalid access, nothing definitely lost (the statically linked C++ runtime's
-    exception pool is released when the library unloads)."""
+    """The plain C host under valgrind, planner.fmu chained to mpc.fmu: 3 s from standing to
+    running at 1.2 m/s, then fmi2FreeInstance and dlclose of both. No invalid access, nothing
+    definitely lost (each binary's statically linked C++ runtime releases its exception pool
+    when the library unloads)."""
+    from fmpy import read_model_description
+
     from test_native_host import compile_host, host_spec, parse_host_csv, unpack_fmu
 
     host = compile_host(tmp_path)
     planner = unpack_fmu(planner_fmu, tmp_path / "planner")
-    spec = host_spec([planner], 0.0, 3.0, STEP_S, set={"planner.vx_mps": 1.2},
-                     output=["planner.plan[1].x_m", "planner.plan[1].mode"])
+    mpc = unpack_fmu(build_fmu("mpc", tmp_path / "mpc_fmu"), tmp_path / "mpc")
+    plan_names = [v.name for v in read_model_description(str(planner_fmu)).modelVariables
+                  if v.name == "plan_count" or v.name.startswith("plan[")]
+    spec = host_spec([planner, mpc], 0.0, 3.0, STEP_S, set={"planner.vx_mps": 1.2},
+                     connect=[(f"planner.{n}", f"mpc.{n}") for n in plan_names],
+                     output=["planner.plan[1].x_m", "planner.plan[1].mode", "mpc.com_ref_x_m", "mpc.phase"])
     (tmp_path / "spec.txt").write_text(spec)
     done = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite",
                            "--error-exitcode=9", str(host), str(tmp_path / "spec.txt")],
-                          capture_output=True, text=True, timeout=600, env={"PATH": "/usr/bin:/bin"})
+                          capture_output=True, text=True, timeout=900, env={"PATH": "/usr/bin:/bin"})
     assert done.returncode == 0, done.stderr[-3000:]
     assert "ERROR SUMMARY: 0 errors" in done.stderr and "definitely lost: 0 bytes" in done.stderr \
         or "All heap blocks were freed" in done.stderr, done.stderr[-3000:]
     out = parse_host_csv(done.stdout)
+    assert out["mpc.phase"].max() == 2 and out["mpc.com_ref_x_m"][-1] > 0.5   # flights, moving on
     assert out["planner.plan[1].mode"].max() == 1                 # it runs: flights planned
