@@ -80,7 +80,13 @@ Solution ProxQpWorkspace::solve(const Problem& p) {
   }
   Solution s;
   s.found = qp->results.info.status == proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED;
-  s.status = s.found ? "PROXQP_SOLVED" : "PROXQP_NOT_SOLVED";
+  switch (qp->results.info.status) {
+    case proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED: s.status = "PROXQP_SOLVED"; break;
+    case proxsuite::proxqp::QPSolverOutput::PROXQP_MAX_ITER_REACHED: s.status = "PROXQP_MAX_ITER_REACHED"; break;
+    case proxsuite::proxqp::QPSolverOutput::PROXQP_PRIMAL_INFEASIBLE: s.status = "PROXQP_PRIMAL_INFEASIBLE"; break;
+    case proxsuite::proxqp::QPSolverOutput::PROXQP_DUAL_INFEASIBLE: s.status = "PROXQP_DUAL_INFEASIBLE"; break;
+    default: s.status = "PROXQP_NOT_SOLVED";
+  }
   if (s.found) {
     s.x = qp->results.x;
     if (!s.x.allFinite()) { s.found = false; s.x = VectorXd(); }
