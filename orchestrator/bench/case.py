@@ -114,5 +114,6 @@ def time_stats(prefix: str, values_ms) -> dict[str, float]:
 def delta_ratios(row: dict, delta_ms: float) -> dict[str, float]:
     """How far under the sampling period: median / delta, p95 / delta, delta / median."""
     med, p95 = row["median_ms"], row["p95_ms"]
-    return {"median_over_delta": round(med / delta_ms, 6), "p95_over_delta": round(p95 / delta_ms, 6),
+    # six significant digits: a tick far under its period (the native MPC's) keeps its precision
+    return {"median_over_delta": float(f"{med / delta_ms:.6g}"), "p95_over_delta": float(f"{p95 / delta_ms:.6g}"),
             "times_under_delta": round(delta_ms / med, 3) if med > 0 else float("inf")}
