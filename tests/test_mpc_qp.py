@@ -212,3 +212,50 @@ def test_proxqp_solves_an_equality_row_of_huge_coefficients_as_its_scaled_twin()
     assert small.found and big.found and 1e21 > ROW_SCALE_ABOVE
     np.testing.assert_allclose(big.x, small.x, atol=1e-8)
     assert abs(float((row @ big.x)[0]) - 0.3) < 1e-8
+
+
+def _infeasible_problem():
+    # |x_i| <= 1 and x_0 + x_1 = 5: no point satisfies both
+    from ismpc.fmus.mpc.qp import Problem
+
+    n = 6
+    rng = np.random.default_rng(5)
+    M = rng.normal(size=(n, n))
+    row = np.zeros((1, n))
+    row[0, :2] = 1.0
+    return Problem(M @ M.T + n * np.eye(n), rng.normal(size=n), row, np.array([5.0]), np.eye(n),
+                   -np.ones(n), np.ones(n))
+
+
+@pytest.mark.parametrize("budget", [0, 1, 7, 40])
+def test_a_proxqp_solve_spends_no_more_outer_iterations_than_its_budget(budget):
+    # the QP-xy stage shares XY_ITERATIONS_PER_TICK over its fallback solves: each solve stops
+    # within what is left, and with nothing left the problem is not tried (both implementations)
+    from ismpc._native import mpc as native
+    from ismpc.fmus.mpc.qp import BUDGET_SPENT, XY_ITERATIONS_PER_TICK
+
+    p = _infeasible_problem()
+    py = ProxQpWorkspace().solve(p, max_iter=budget)
+    cpp = native.proxqp_solve(p.H, p.g, p.A, p.b, p.C, p.l, p.u, budget)
+    for found, status, iterations in ((py.found, py.status, py.iterations),
+                                      (cpp["found"], cpp["status"], cpp["iterations"])):
+        assert not found
+        assert iterations <= budget
+        assert (status == BUDGET_SPENT) == (budget == 0)
+    assert 0 < budget or (py.iterations == 0 and cpp["iterations"] == 0)
+    assert XY_ITERATIONS_PER_TICK == 2 * 200   # two full solves of the QP-xy workspace
+
+
+def test_a_feasible_solve_within_its_budget_is_the_unbounded_solution():
+    from ismpc._native import mpc as native
+    from ismpc.fmus.mpc.qp import Problem
+
+    p = _infeasible_problem()
+    p = Problem(p.H, p.g, p.A, np.array([0.5]), p.C, p.l, p.u)   # now feasible
+    free = ProxQpWorkspace().solve(p)
+    bounded = ProxQpWorkspace().solve(p, max_iter=free.iterations)
+    cpp = native.proxqp_solve(p.H, p.g, p.A, p.b, p.C, p.l, p.u, free.iterations)
+    assert free.found and bounded.found and cpp["found"] and 0 < free.iterations <= 400
+    np.testing.assert_allclose(bounded.x, free.x, atol=1e-12)
+    np.testing.assert_allclose(cpp["x"], free.x, atol=1e-7)
+    assert abs(free.x[0] + free.x[1] - 0.5) < 1e-8

@@ -17,7 +17,7 @@ from ismpc.fmus.mpc.activeset import factor_hessian, shifted_working_set, solve_
 from ismpc.fmus.mpc.boxqp import solve_box_qp
 from ismpc.fmus.mpc.horizontal import build_qp_xy, relax_stability
 from ismpc.fmus.mpc.params import MpcParams
-from ismpc.fmus.mpc.qp import make_backend
+from ismpc.fmus.mpc.qp import XY_ITERATIONS_PER_TICK, make_backend
 from ismpc.fmus.mpc.timeline import FLIGHT, PHASE_NAMES, sample_plan
 from ismpc.fmus.mpc.vertical import VerticalModel, build_qp_z, ramp_rise_m, vertical_prediction
 
@@ -238,6 +238,7 @@ class IsMpc:
         problems = [hp.problem] if hp.coupled else list(hp.axes)
         names = ["xy"] if hp.coupled else ["x", "y"]
         parts, statuses, total_ms, used = [], [], 0.0, []
+        budget = XY_ITERATIONS_PER_TICK   # ProxQP outer iterations left this tick
         exact = self.params.solver == "proxqp"
         if exact:   # QP-x and QP-y share their Hessian: one factor for both
             t0 = time.perf_counter()
@@ -249,11 +250,13 @@ class IsMpc:
                 sol = self._solve_exact(name, prob, factor)
                 total_ms += sol.solve_ms
             if sol is None or not sol.found:
-                sol = self._xy_backends[name].solve(prob)
+                sol = self._xy_backends[name].solve(prob, max_iter=budget)
                 total_ms += sol.solve_ms
+                budget -= sol.iterations
             if not sol.found:
-                sol_r = self._xy_backends[name].solve(relax_stability(prob))
+                sol_r = self._xy_backends[name].solve(relax_stability(prob), max_iter=budget)
                 total_ms += sol_r.solve_ms
+                budget -= sol_r.iterations
                 if sol_r.found:
                     used.append("relaxed_stability")
                     sol = sol_r

@@ -24,6 +24,12 @@ ROW_SCALE_ABOVE = 1e8
 # falling) a solve could take 1-100 s; bounded, it gives up within tens of milliseconds and the
 # MPC's relaxed fallback takes over.
 MAX_INNER_ITERATIONS = 100
+# ProxQP outer iterations that the QP-xy stage may spend in one tick, over every fallback solve
+# (warm start, fresh workspace, relaxed stability; QP-x and QP-y): two full solves. A robot in a
+# state where every solve fails would otherwise spend eight full solves a tick (about 1.5 s on
+# HRP-4); past the budget a solve is not tried and the MPC shifts its previous solution.
+XY_ITERATIONS_PER_TICK = 400
+BUDGET_SPENT = "PROXQP_BUDGET_SPENT"   # the status of a problem the budget left untried
 
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
@@ -49,6 +55,7 @@ class Solution:
     found: bool
     status: str
     solve_ms: float
+    iterations: int = 0   # ProxQP outer iterations spent (0 for the other solvers)
 
 
 class ProxQpWorkspace:
@@ -72,38 +79,46 @@ class ProxQpWorkspace:
         self._warm = warm_start
         self._qps: dict[tuple[int, int, int], object] = {}
 
-    def solve(self, p: Problem) -> Solution:
+    def solve(self, p: Problem, max_iter: int | None = None) -> Solution:
+        """max_iter: outer iterations this call may spend over its tries (default: the
+        workspace's own bound per try); with none left the problem is not tried."""
+        budget = 2 * self._max_iter if max_iter is None else max_iter
+        if budget <= 0:
+            return Solution(x=None, found=False, status=BUDGET_SPENT, solve_ms=0.0)
         key = (p.n, p.A.shape[0], p.C.shape[0])
         t0 = time.perf_counter()
         qp = self._qps.get(key)
         A, b = scaled_equalities(p.A, p.b) if p.A.shape[0] else (None, None)
         rows = (None, None, None, p.l, p.u) if self._box else (p.C, p.l, p.u)
         if qp is None:
-            qp = self._new_qp(p, key, A, b, rows)
+            qp = self._new_qp(p, key, A, b, rows, budget)
         else:
             # the first equilibration is kept: recomputing it each tick costs 3x the solve
             qp.update(p.H, p.g, A, b, *rows, update_preconditioner=False)
+            qp.settings.max_iter = min(self._max_iter, budget)
             qp.solve()
+        spent = int(qp.results.info.iter_ext)
         status = str(qp.results.info.status).split(".")[-1]
-        if status != "PROXQP_SOLVED":
+        if status != "PROXQP_SOLVED" and spent < budget:
             # a warm start or an equilibration from a different problem can stall: retry
             # with a fresh workspace
             del self._qps[key]
-            qp = self._new_qp(p, key, A, b, rows)
+            qp = self._new_qp(p, key, A, b, rows, budget - spent)
+            spent += int(qp.results.info.iter_ext)
             status = str(qp.results.info.status).split(".")[-1]
         ms = (time.perf_counter() - t0) * 1e3
         found = status == "PROXQP_SOLVED"
         x = np.array(qp.results.x) if found else None
         if found and not np.all(np.isfinite(x)):
             found, x = False, None
-        return Solution(x=x, found=found, status=status, solve_ms=ms)
+        return Solution(x=x, found=found, status=status, solve_ms=ms, iterations=spent)
 
-    def _new_qp(self, p: Problem, key, A, b, rows):
+    def _new_qp(self, p: Problem, key, A, b, rows, budget: int):
         proxqp = self._proxqp
         qp = proxqp.dense.QP(p.n, key[1], 0, True) if self._box else proxqp.dense.QP(*key)
         qp.settings.eps_abs = self._eps_abs
         qp.settings.eps_rel = 0.0
-        qp.settings.max_iter = self._max_iter
+        qp.settings.max_iter = min(self._max_iter, budget)
         qp.settings.max_iter_in = MAX_INNER_ITERATIONS
         qp.settings.verbose = False
         qp.init(p.H, p.g, A, b, *rows)
@@ -139,7 +154,7 @@ class QpsolversBackend:
             )
         self.solver = solver
 
-    def solve(self, p: Problem) -> Solution:
+    def solve(self, p: Problem, max_iter: int | None = None) -> Solution:   # noqa: ARG002 - no budget
         import qpsolvers
 
         finite_l = p.l > -INF / 2

@@ -3,6 +3,7 @@
 // The parameters cross as a dict of MpcParams' fields, the plan as the planner submodule's Plan,
 // the CoM as two 3-sequences; a tick's output as a dict of MpcOutput's fields (numbers, strings,
 // nested lists), which ismpc.fmus.mpc.controller turns into its MpcOutput.
+#include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/array.h>
 #include <nanobind/stl/optional.h>
@@ -101,4 +102,20 @@ void bind_mpc(nb::module_& m) {
           "One tick at t_s from the CoM state: MpcOutput's fields by name")
       .def_prop_ro("fallbacks", &mpc::IsMpc::fallbacks, "QP-xy fallbacks so far")
       .def_prop_ro("ticks", &mpc::IsMpc::ticks, "ticks so far");
+  m.def(
+      "proxqp_solve",
+      [](const mpc::MatrixXd& H, const mpc::VectorXd& g, const mpc::MatrixXd& A, const mpc::VectorXd& b,
+         const mpc::MatrixXd& C, const mpc::VectorXd& l, const mpc::VectorXd& u, int max_iter) {
+        mpc::ProxQpWorkspace workspace(1e-9, 200, false, true);
+        const mpc::Solution s = workspace.solve(mpc::Problem{H, g, A, b, C, l, u}, max_iter);
+        nb::dict out;
+        out["found"] = s.found;
+        out["status"] = s.status;
+        out["iterations"] = s.iterations;
+        out["x"] = s.found ? nb::cast(s.x) : nb::none();
+        return out;
+      },
+      "H"_a, "g"_a, "A"_a, "b"_a, "C"_a, "l"_a, "u"_a, "max_iter"_a = -1,
+      "One solve in a fresh QP-xy ProxQP workspace (qp.hpp) within max_iter outer iterations "
+      "(< 0: two tries of 200): found, status, iterations, x");
 }

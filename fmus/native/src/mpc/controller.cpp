@@ -140,6 +140,7 @@ IsMpc::XySolution IsMpc::solve_xy(const HorizontalProblem& hp) {
   std::vector<VectorXd> parts;
   std::vector<std::string> statuses;
   bool relaxed = false, all_found = true;
+  int budget = kXyIterationsPerTick;  // ProxQP outer iterations left this tick
   // QP-x and QP-y share their Hessian: one factor for both
   const auto t0 = std::chrono::steady_clock::now();
   Factor factor;
@@ -161,12 +162,14 @@ IsMpc::XySolution IsMpc::solve_xy(const HorizontalProblem& hp) {
       out.ms += sol.solve_ms;
     }
     if (!sol.found) {
-      sol = xy_backends_.at(name).solve(prob);
+      sol = xy_backends_.at(name).solve(prob, budget);
       out.ms += sol.solve_ms;
+      budget -= sol.iterations;
     }
     if (!sol.found) {
-      const Solution relaxed_sol = xy_backends_.at(name).solve(relax_stability(prob));
+      const Solution relaxed_sol = xy_backends_.at(name).solve(relax_stability(prob), budget);
       out.ms += relaxed_sol.solve_ms;
+      budget -= relaxed_sol.iterations;
       if (relaxed_sol.found) {
         relaxed = true;
         sol = relaxed_sol;

@@ -3,6 +3,7 @@
 // warm-started solve does not converge).
 #include <proxsuite/proxqp/dense/dense.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <optional>
@@ -27,12 +28,12 @@ struct ProxQpWorkspace::Impl {
   std::map<Key, std::unique_ptr<QP>> qps;
 
   std::unique_ptr<QP> fresh(const Problem& p, const Key& key, const std::optional<MatrixXd>& A,
-                            const std::optional<VectorXd>& b) {
+                            const std::optional<VectorXd>& b, int budget) {
     auto qp = box ? std::make_unique<QP>(p.n(), std::get<1>(key), 0, true)
                   : std::make_unique<QP>(std::get<0>(key), std::get<1>(key), std::get<2>(key));
     qp->settings.eps_abs = eps_abs;
     qp->settings.eps_rel = 0.0;
-    qp->settings.max_iter = max_iter;
+    qp->settings.max_iter = std::min(max_iter, budget);
     qp->settings.max_iter_in = kMaxInnerIterations;
     qp->settings.verbose = false;
     if (box)
@@ -51,7 +52,13 @@ ProxQpWorkspace::ProxQpWorkspace(double eps_abs, int max_iter, bool box, bool wa
 ProxQpWorkspace::~ProxQpWorkspace() = default;
 ProxQpWorkspace::ProxQpWorkspace(ProxQpWorkspace&&) noexcept = default;
 
-Solution ProxQpWorkspace::solve(const Problem& p) {
+Solution ProxQpWorkspace::solve(const Problem& p, int max_iter) {
+  const int budget = max_iter < 0 ? 2 * impl_->max_iter : max_iter;
+  if (budget <= 0) {
+    Solution untried;
+    untried.status = kBudgetSpent;
+    return untried;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const Key key{p.n(), p.A.rows(), p.C.rows()};
   std::optional<MatrixXd> A;
@@ -64,7 +71,7 @@ Solution ProxQpWorkspace::solve(const Problem& p) {
   auto it = impl_->qps.find(key);
   QP* qp = nullptr;
   if (it == impl_->qps.end()) {
-    qp = (impl_->qps[key] = impl_->fresh(p, key, A, b)).get();
+    qp = (impl_->qps[key] = impl_->fresh(p, key, A, b, budget)).get();
   } else {
     qp = it->second.get();
     // the first equilibration is kept: recomputing it each tick costs 3x the solve
@@ -72,13 +79,17 @@ Solution ProxQpWorkspace::solve(const Problem& p) {
       qp->update(p.H, p.g, A, b, std::nullopt, std::nullopt, std::nullopt, p.l, p.u, false);
     else
       qp->update(p.H, p.g, A, b, p.C, p.l, p.u, false);
+    qp->settings.max_iter = std::min(impl_->max_iter, budget);
     qp->solve();
   }
-  if (qp->results.info.status != proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED) {
+  int spent = static_cast<int>(qp->results.info.iter_ext);
+  if (qp->results.info.status != proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED && spent < budget) {
     // a warm start or an equilibration from a different problem can stall: a fresh workspace
-    qp = (impl_->qps[key] = impl_->fresh(p, key, A, b)).get();
+    qp = (impl_->qps[key] = impl_->fresh(p, key, A, b, budget - spent)).get();
+    spent += static_cast<int>(qp->results.info.iter_ext);
   }
   Solution s;
+  s.iterations = spent;
   s.found = qp->results.info.status == proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED;
   switch (qp->results.info.status) {
     case proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED: s.status = "PROXQP_SOLVED"; break;

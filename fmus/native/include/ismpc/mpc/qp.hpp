@@ -30,6 +30,7 @@ struct Solution {
   bool found = false;
   std::string status;
   double solve_ms = 0;
+  int iterations = 0;  // ProxQP outer iterations spent
 };
 
 // Box QP (C the identity) by block principal pivoting (boxqp.py): the solution and the final
@@ -61,6 +62,11 @@ std::pair<BoolVec, BoolVec> shifted_working_set(const BoolVec& prev_lo, const Bo
 // A x = b with every row whose largest |coefficient| exceeds 1e8 divided by it.
 std::pair<MatrixXd, VectorXd> scaled_equalities(const MatrixXd& A, const VectorXd& b);
 
+// ProxQP outer iterations the QP-xy stage may spend in one tick over every fallback solve
+// (qp.py's XY_ITERATIONS_PER_TICK): two full solves; a problem left untried has kBudgetSpent.
+constexpr int kXyIterationsPerTick = 400;
+inline constexpr const char* kBudgetSpent = "PROXQP_BUDGET_SPENT";
+
 // ProxQP dense workspaces kept for the whole run, one per problem shape (qp.py's
 // ProxQpWorkspace): the fallback of the exact solvers.
 class ProxQpWorkspace {
@@ -68,7 +74,9 @@ class ProxQpWorkspace {
   ProxQpWorkspace(double eps_abs, int max_iter, bool box, bool warm_start);
   ~ProxQpWorkspace();
   ProxQpWorkspace(ProxQpWorkspace&&) noexcept;
-  Solution solve(const Problem& p);
+  // max_iter: the outer iterations this call may spend over its tries (< 0: the workspace's
+  // own bound per try); with none left the problem is not tried.
+  Solution solve(const Problem& p, int max_iter = -1);
 
  private:
   struct Impl;
