@@ -102,7 +102,8 @@ def test_the_online_planner_reports_the_stop_of_its_current_plan():
         online.replan(t_s)
     assert online.terrain_stop is not None and online.terrain_stop.kind == "riser"
     online.commands.receive(VelocityCommand(6.5, -0.2))   # walking away: nothing refused
-    online.replan(6.5)
+    online.replan(6.5)   # the planned velocity ramps down to -0.2 m/s at 0.5 m/s^2 (1 s)
+    online.replan(8.0)
     assert online.terrain_stop is None
 
 

@@ -74,7 +74,8 @@ def test_replanning_with_unchanged_landings_reproduces_the_plan():
 def test_walk_to_run_switch_at_the_right_step():
     """Paper 7.3: 0.3 m/s, then 1.15 m/s from 16 s: the first step starting after 16 s runs."""
     cmds = CommandSchedule([VelocityCommand(0.0, 0.3), VelocityCommand(16.0, 1.15)])
-    planner = VelocityPlanner(replace(P, preview_horizon_s=22.0))
+    # the paper's law on the command as given (no acceleration limit)
+    planner = VelocityPlanner(replace(P, preview_horizon_s=22.0, max_command_accel_mps2=0.0))
     plan = planner.plan_from_standing(0.0, StartFeet(), cmds)
     fs = plan.footsteps
     switch = next(j for j, f in enumerate(fs) if f.start_s >= 16.0)
@@ -258,3 +259,56 @@ def test_running_from_standing_starts_with_a_walking_step():
     assert first.mode == "walk" and second.mode == "run"
     assert second.x_m - first.x_m == pytest.approx(P.L_max_m)    # a walking step stays within L_max
     assert third.x_m - second.x_m == pytest.approx(0.490, abs=5e-4)
+
+
+def _stride_speeds(plan):
+    """(start of the stride, its length over its duration) of each foot-to-foot stride."""
+    out = []
+    for prev, f in zip(plan.footsteps[1:], plan.footsteps[2:]):
+        if "both" in (prev.side, f.side):
+            continue
+        duration_s = prev.single_support_s + prev.transition_s
+        out.append((prev.start_s, float(np.linalg.norm(centre_of(f) - centre_of(prev))) / duration_s))
+    return out
+
+
+@pytest.mark.parametrize("accel", [0.25, 0.5, 1.0])
+def test_a_stop_from_running_is_planned_as_a_ramp_within_the_acceleration_limit(accel):
+    # 1.0 m/s (running), then 0 from t = 6 s: each stride's speed is the command limited to
+    # max_command_accel_mps2 at its start, so consecutive strides differ by at most accel * dt
+    cmds = CommandSchedule([VelocityCommand(0.0, 1.0), VelocityCommand(6.0, 0.0)])
+    params = replace(P, preview_horizon_s=14.0, max_command_accel_mps2=accel)
+    plan = VelocityPlanner(params).plan_from_standing(0.0, StartFeet(), cmds)
+    speeds = _stride_speeds(plan)
+    later = [(t, v) for t, v in speeds if t >= 6.0]
+    for (t0, v0), (t1, v1) in zip(later, later[1:]):
+        assert v0 - v1 <= accel * (t1 - t0) + 1e-9
+        assert v1 <= v0 + 1e-9                        # slowing down only
+    # the speed at a stride's start is 1.0 - accel (t - 6) until it reaches 0
+    for t, v in later:
+        assert v == pytest.approx(max(0.0, 1.0 - accel * (t - 6.0)), abs=1e-9)
+    assert later[-1][1] == pytest.approx(0.0, abs=1e-9)   # it does stop
+    assert any(m == "run" for m in (f.mode for f in plan.footsteps))
+
+
+def test_without_a_limit_the_stop_takes_one_stride():
+    cmds = CommandSchedule([VelocityCommand(0.0, 1.0), VelocityCommand(6.0, 0.0)])
+    params = replace(P, preview_horizon_s=14.0, max_command_accel_mps2=0.0)   # no limit
+    later = [v for t, v in _stride_speeds(VelocityPlanner(params).plan_from_standing(
+        0.0, StartFeet(), cmds)) if t >= 6.0]
+    assert later[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_limit_acts_on_the_horizontal_velocity_vector_and_defaults_per_robot():
+    from ismpc.fmus.planner import op3_planner_params
+    assert P.max_command_accel_mps2 == 0.5 and op3_planner_params().max_command_accel_mps2 == 1.0
+    # a turn of the velocity by 90 deg at 0.4 m/s: |dv| = 0.57 m/s, reached at 0.5 m/s^2 in 1.13 s
+    cmds = CommandSchedule([VelocityCommand(0.0, 0.4), VelocityCommand(5.0, 0.0, 0.4)])
+    plan = VelocityPlanner(replace(P, preview_horizon_s=10.0)).plan_from_standing(0.0, StartFeet(), cmds)
+    for prev, f in zip(plan.footsteps[1:], plan.footsteps[2:]):
+        if prev.start_s < 5.0 or "both" in (prev.side, f.side):
+            continue
+        duration_s = prev.single_support_s + prev.transition_s
+        step = (centre_of(f) - centre_of(prev)) / duration_s
+        frac = min(1.0, 0.5 * (prev.start_s - 5.0) / math.hypot(0.4, 0.4))
+        np.testing.assert_allclose(step, [0.4 * (1 - frac), 0.4 * frac], atol=1e-9)

@@ -29,7 +29,7 @@ CONTRACT = {
     "criteria.max_speed_error_mps", "mpc", "plant",
 }
 PLANNER_KEYS = {"alpha", "T_bar_s", "L_bar_m", "L_max_m", "double_support_fraction",
-                "foot_distance_m", "swing_height_m"}
+                "foot_distance_m", "swing_height_m", "max_command_accel_mps2"}
 PLANT_KEYS = {"physics_rate_hz", "friction", "gui", "solver_iterations", "com_filter_gain",
               "flight_com_z_gain", "running_stance_vz_gain", "flight_com_vx_gain",
               "flight_com_vy_gain", "flight_attitude_gain",

@@ -47,6 +47,8 @@ SETTINGS = (
      "Delta z_f^max): the plan stops before a higher riser"),
     ("friction_coefficient", "Real", "1", "ground friction the planner assumes: the plan stops "
      "before a ramp with tan(slope) above it"),
+    ("max_command_accel_mps2", "Real", "m/s2", "fastest change of the commanded horizontal "
+     "velocity that the plan follows: a step of the command becomes a ramp; 0: no limit"),
 )
 _UNSET = {"Real": -1.0, "Integer": -1, "String": ""}
 

@@ -19,7 +19,8 @@ _PARAM_FIELDS = (
     "alpha", "T_bar_s", "L_bar_m", "L_max_m", "foot_distance_m", "foot_length_m", "foot_width_m",
     "com_height_m", "head_clearance_m", "min_com_height_m", "double_support_fraction",
     "initial_double_support_s", "preview_horizon_s", "overhang_margin_steps", "first_support_side",
-    "time_quantum_s", "max_step_height_m", "friction_coefficient")
+    "time_quantum_s", "max_step_height_m", "friction_coefficient",
+    "max_command_accel_mps2")
 
 
 def footstep_in(f: Footstep) -> tuple:

@@ -36,6 +36,7 @@ class PlannerParams:
     time_quantum_s: float = 0.0             # > 0: phase durations rounded to multiples (e.g. the MPC delta)
     max_step_height_m: float = math.inf     # largest rise or drop between footsteps (the MPC's Delta z_f^max)
     friction_coefficient: float = math.inf  # friction the planner assumes: ramps with tan(slope) > this stop it
+    max_command_accel_mps2: float = 0.0     # fastest change of the commanded (vx, vy) the plan follows; 0: none
 
     def __post_init__(self) -> None:
         for name in ("alpha", "T_bar_s", "L_max_m", "foot_distance_m", "foot_length_m",
@@ -62,6 +63,10 @@ class PlannerParams:
         if self.first_support_side not in ("left", "right"):
             raise ConfigError(
                 f"planner.first_support_side must be 'left' or 'right', got {self.first_support_side!r}")
+        if not (isinstance(self.max_command_accel_mps2, (int, float))
+                and math.isfinite(self.max_command_accel_mps2) and self.max_command_accel_mps2 >= 0):
+            raise ConfigError("planner.max_command_accel_mps2 must be a number >= 0 (m/s^2; 0: no "
+                              f"limit), got {self.max_command_accel_mps2!r}")
         for name in ("max_step_height_m", "friction_coefficient"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and value > 0):
@@ -93,12 +98,16 @@ def hrp4_planner_params(**overrides: Any) -> PlannerParams:
 
     The head top is about 0.70 m above the CoM in the walking posture (1.51 m tall, CoM about
     0.81 m above the soles with straight legs); head_clearance_m adds a 0.05 m margin.
+    max_command_accel_mps2 is about the CoM acceleration that the ZMP's moving region allows,
+    g (d_z / 2) / h = 9.81 * 0.04 / 0.70 = 0.56 m/s^2: a command's step (a stop from running) is
+    planned as a ramp the MPC can follow.
     """
     values: dict[str, Any] = dict(
         alpha=0.4, T_bar_s=0.9, L_bar_m=0.3, L_max_m=0.35, double_support_fraction=0.25,
         foot_distance_m=0.25, foot_length_m=0.22, foot_width_m=0.12, com_height_m=0.70,
         head_clearance_m=0.75, min_com_height_m=0.50, initial_double_support_s=1.0,
         preview_horizon_s=2.0, time_quantum_s=0.01, max_step_height_m=0.25, friction_coefficient=1.0,
+        max_command_accel_mps2=0.5,
     )
     values.update(overrides)
     return PlannerParams(**values)
@@ -108,13 +117,15 @@ def op3_planner_params(**overrides: Any) -> PlannerParams:
     """OP3 defaults (paper section 8: alpha 0.4, T_bar 0.6 s, L_bar 0.07 m, L_max 0.15 m, h 0.22 m).
 
     The head top is about 0.242 m above the CoM in the model; head_clearance_m adds a 0.013 m margin
-    (the knee limit lets the OP3 crouch to about 0.19 m).
+    (the knee limit lets the OP3 crouch to about 0.19 m). max_command_accel_mps2: g (d_z / 2) / h =
+    9.81 * 0.025 / 0.22 = 1.1 m/s^2, rounded down.
     """
     values: dict[str, Any] = dict(
         alpha=0.4, T_bar_s=0.6, L_bar_m=0.07, L_max_m=0.15, double_support_fraction=0.25,
         foot_distance_m=0.09, foot_length_m=0.127, foot_width_m=0.078, com_height_m=0.22,
         head_clearance_m=0.255, min_com_height_m=0.19, initial_double_support_s=0.6,
         preview_horizon_s=2.0, time_quantum_s=0.025, max_step_height_m=0.08, friction_coefficient=1.0,
+        max_command_accel_mps2=1.0,
     )
     values.update(overrides)
     return PlannerParams(**values)

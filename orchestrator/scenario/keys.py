@@ -177,6 +177,9 @@ PLANNER = Table((
         "flight (run), between 0 and 1 exclusive (the paper uses 0.2-0.4)", default="robot's"),
     Key("foot_distance_m", POSITIVE, "lateral distance between the feet in m", default="robot's"),
     Key("swing_height_m", POSITIVE, "apex height of the swing foot in m", default="robot's"),
+    Key("max_command_accel_mps2", NON_NEGATIVE, "fastest change of the commanded horizontal "
+        "velocity that the plan follows, in m/s^2 (a command's step becomes a ramp); 0: none, the "
+        "step is planned at once (the paper's planner)", default="robot's"),
 ))
 PLANT = Table((
     Key("physics_rate_hz", POSITIVE, "physics steps per second in Hz", default="1000"),

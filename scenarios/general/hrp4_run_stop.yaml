@@ -4,9 +4,11 @@
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: the run, the deceleration through the run-to-walk switch, and standing.
-# - min_progress_m 4.0: the plan ends at 4.4 m (1.2 m walking, the run and the steps of the stop).
-# - max_speed_error_mps 0.15: over the second half, 2 s of running at 1.0 m/s and 4 s of
-#   standing (mean command 0.33 m/s): a robot that does not stop misses it.
+# - min_progress_m 4.6: the plan ends at 5.5 m (1.2 m walking, the run and the steps of the stop,
+#   which the planner ramps down at the robot's max_command_accel_mps2, 0.5 m/s^2, over 2 s).
+# - max_speed_error_mps 0.35: over the second half, 2 s of running at 1.0 m/s and 4 s of
+#   standing (mean command 0.33 m/s); the planned 2 s ramp down from 1.0 m/s alone is 0.17 of it,
+#   and a robot that does not stop is at 0.67.
 # - max_com_height_error_m 0.16: the running bounce, as in hrp4_walk_to_run.
 name: hrp4_run_stop
 robot: hrp4
@@ -19,6 +21,6 @@ command:
 
 criteria:
   no_fall: true
-  min_progress_m: 4.0
-  max_speed_error_mps: 0.15
+  min_progress_m: 4.6
+  max_speed_error_mps: 0.35
   max_com_height_error_m: 0.16

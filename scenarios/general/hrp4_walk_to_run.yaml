@@ -4,8 +4,9 @@
 #
 # Criteria (what a correct gait meets and a broken one does not):
 # - no_fall: the switch from walking to running and 6 s of running without a fall.
-# - min_progress_m 6.0: 1.2 m walking and about 6 m running; a robot that falls in the first
-#   flights, or never speeds up, stays far short of it.
+# - min_progress_m 5.2: 1.2 m walking, the ramp to 1.0 m/s (the planner follows the command's step
+#   at the robot's max_command_accel_mps2, 0.5 m/s^2) and about 4.5 m running (the plan: 5.78 m); a
+#   robot that falls in the first flights, or never speeds up, stays far short of it.
 # - max_speed_error_mps 0.2: mean |CoM speed - command| over the second half, at most a fifth of
 #   the 1.0 m/s asked.
 # - max_com_height_error_m 0.16: running bounces the CoM around its reference by up to 0.12 m on
@@ -20,6 +21,6 @@ command:
 
 criteria:
   no_fall: true
-  min_progress_m: 6.0
+  min_progress_m: 5.2
   max_speed_error_mps: 0.2
   max_com_height_error_m: 0.16

@@ -68,6 +68,7 @@ planner:
   T_bar_s: 0.9
   L_bar_m: 0.3
   L_max_m: 0.35
+  max_command_accel_mps2: 0    # the paper's plan: the command's steps are planned at once
 
 criteria:
   no_fall: true

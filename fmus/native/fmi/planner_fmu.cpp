@@ -42,7 +42,7 @@ const std::pair<const char*, Type> kSettings[] = {
     {"initial_double_support_s", Type::real}, {"preview_horizon_s", Type::real},
     {"overhang_margin_steps", Type::integer}, {"first_support_side", Type::string},
     {"time_quantum_s", Type::real}, {"max_step_height_m", Type::real},
-    {"friction_coefficient", Type::real}};
+    {"friction_coefficient", Type::real}, {"max_command_accel_mps2", Type::real}};
 
 ModelInfo make_info() {
   ModelInfo info{"planner", "{8f0d2c1e-6a4b-4e59-b7d3-2c9a41f0e6b1}", {}};
@@ -75,7 +75,7 @@ void set_field(PlannerParams& p, const std::string& name, const json::Value& val
                      &p.foot_length_m, &p.foot_width_m, &p.com_height_m, &p.head_clearance_m,
                      &p.min_com_height_m, &p.double_support_fraction, &p.initial_double_support_s,
                      &p.preview_horizon_s, nullptr, nullptr, &p.time_quantum_s,
-                     &p.max_step_height_m, &p.friction_coefficient};
+                     &p.max_step_height_m, &p.friction_coefficient, &p.max_command_accel_mps2};
   for (std::size_t k = 0; k < std::size(kSettings); ++k) {
     if (name != kSettings[k].first) continue;
     if (name == "overhang_margin_steps") {

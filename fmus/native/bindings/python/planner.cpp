@@ -167,6 +167,7 @@ void bind_planner(nb::module_& m) {
       .def_rw("time_quantum_s", &PlannerParams::time_quantum_s)
       .def_rw("max_step_height_m", &PlannerParams::max_step_height_m)
       .def_rw("friction_coefficient", &PlannerParams::friction_coefficient)
+      .def_rw("max_command_accel_mps2", &PlannerParams::max_command_accel_mps2)
       .def("validate", &PlannerParams::validate);
 
   // -- plans -------------------------------------------------------------------------------

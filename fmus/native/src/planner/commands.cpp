@@ -46,6 +46,30 @@ const VelocityCommand& CommandSchedule::at(double t_s) const {
   return commands_[static_cast<std::size_t>(std::max<std::ptrdiff_t>(i, 0))];
 }
 
+VelocityCommand CommandSchedule::limited_at(double t_s, double max_accel_mps2) const {
+  VelocityCommand out = at(t_s);
+  if (!(max_accel_mps2 > 0)) return out;
+  const double t = t_s + 1e-9;  // at()'s tolerance
+  double vx = commands_[0].vx_mps, vy = commands_[0].vy_mps;
+  for (std::size_t i = 1; i < commands_.size() && commands_[i].t_s <= t; ++i) {
+    const bool superseded = i + 1 < commands_.size() && commands_[i + 1].t_s <= t;
+    const double until_s = superseded ? commands_[i + 1].t_s : t_s;
+    const double reach_mps = max_accel_mps2 * std::max(0.0, until_s - commands_[i].t_s);
+    const double dx = commands_[i].vx_mps - vx, dy = commands_[i].vy_mps - vy;
+    const double gap_mps = std::hypot(dx, dy);
+    if (gap_mps <= reach_mps) {
+      vx = commands_[i].vx_mps;
+      vy = commands_[i].vy_mps;
+    } else {
+      vx += dx * reach_mps / gap_mps;
+      vy += dy * reach_mps / gap_mps;
+    }
+  }
+  out.vx_mps = vx;
+  out.vy_mps = vy;
+  return out;
+}
+
 ReceivedCommands::ReceivedCommands(const VelocityCommand& first)
     : commands_{first}, schedule_(commands_) {}
 

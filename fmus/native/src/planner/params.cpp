@@ -53,6 +53,9 @@ void PlannerParams::validate() const {
           "planner.max_step_height_m must be a positive number, got " + number(max_step_height_m));
   require(friction_coefficient > 0, "planner.friction_coefficient must be a positive number, got " +
                                         number(friction_coefficient));
+  require(std::isfinite(max_command_accel_mps2) && max_command_accel_mps2 >= 0,
+          "planner.max_command_accel_mps2 must be a number >= 0 (m/s^2; 0: no limit), got " +
+              number(max_command_accel_mps2));
   require(time_quantum_s >= 0, "planner.time_quantum_s must be >= 0, got " + number(time_quantum_s));
 }
 

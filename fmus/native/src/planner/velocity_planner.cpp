@@ -77,7 +77,7 @@ Footstep VelocityPlanner::next_footstep(const Footstep& prev, const CommandSched
                                         double& h_m, std::optional<TerrainStop>& stop) const {
   const PlannerParams& p = params_;
   const double start_s = prev.end_s();
-  const VelocityCommand& command = commands.at(start_s);
+  const VelocityCommand command = commands.limited_at(start_s, p.max_command_accel_mps2);
   const StepTiming timing = step_timing(command.speed_mps(), p);  // T, L, mode of section 6
   h_m = nominal_com_height_m(command);
   stop.reset();
@@ -86,7 +86,8 @@ Footstep VelocityPlanner::next_footstep(const Footstep& prev, const CommandSched
                          timing.transition_s, Mode::walk, h_m);
   const Side side = other_side(prev.side);
   double yaw_rad = 0;
-  const Point xy = stride_target(prev, side, commands.at(prev.start_s), yaw_rad, stop);
+  const Point xy = stride_target(prev, side, commands.limited_at(prev.start_s, p.max_command_accel_mps2),
+                                 yaw_rad, stop);
   const Surface* surface = elevation_.footprint_surface(xy[0], xy[1], yaw_rad, foot_size_m(p));
   Footstep f;
   f.x_m = xy[0];

@@ -22,6 +22,10 @@ class CommandSchedule {
  public:
   explicit CommandSchedule(std::vector<VelocityCommand> commands);
   const VelocityCommand& at(double t_s) const;
+  // at(t_s) with the horizontal velocity (vx, vy) rate limited: from the first command it moves
+  // toward each command in turn by at most max_accel_mps2 (0: no limit, at(t_s) itself).
+  // The yaw rate and the CoM height are at(t_s)'s.
+  VelocityCommand limited_at(double t_s, double max_accel_mps2) const;
   const std::vector<VelocityCommand>& commands() const { return commands_; }
 
  private:

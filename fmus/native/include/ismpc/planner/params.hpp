@@ -28,6 +28,8 @@ struct PlannerParams {
   double time_quantum_s = 0.0;
   double max_step_height_m = std::numeric_limits<double>::infinity();
   double friction_coefficient = std::numeric_limits<double>::infinity();
+  // fastest change of the commanded horizontal velocity the plan follows (m/s^2; 0: no limit)
+  double max_command_accel_mps2 = 0.0;
 
   double v_bar_mps() const { return L_bar_m / T_bar_s; }  // cruise speed L_bar / T_bar
 
