@@ -11,9 +11,12 @@
 // descriptions.
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "ismpc/fmi/json.hpp"
 #include "ismpc/fmi/plan_codec.hpp"
@@ -36,7 +39,21 @@ const std::pair<const char*, Type> kSettings[] = {
     {"kin_max_step_height_m", Type::real}, {"swing_speed_max_mps", Type::real},
     {"friction_coefficient", Type::real}, {"max_footsteps", Type::integer}, {"solver", Type::string},
     {"gravity_mps2", Type::real}};
-const char* kAxes[] = {"x", "y", "z"};
+const char* const kAxes[] = {"x", "y", "z"};
+// the fields of footstep[i].<field> and next_footstep_<field>
+const char* const kFootFields[] = {"x_m", "y_m", "z_m", "yaw_rad"};
+// the codes of the phase, support_side and fallback_kind outputs: their index here
+const char* const kPhases[] = {"single", "double", "flight"};
+const char* const kSides[] = {"both", "left", "right", "none"};
+const char* const kFallbacks[] = {"", "relaxed_stability", "shifted_previous"};
+
+// The index of name in names; -1 when it is not there.
+template <std::size_t N>
+int index_of(const std::string& name, const char* const (&names)[N]) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (name == names[i]) return static_cast<int>(i);
+  return -1;
+}
 
 ModelInfo make_info() {
   ModelInfo info{"mpc", "{3d6a0b52-94e7-4c1f-8b2e-7f5c1a9e0d43}", {}};
@@ -66,11 +83,9 @@ ModelInfo make_info() {
   add("support_side", Type::integer, Causality::output);
   add("phase_time_left_s", Type::real, Causality::output);
   add("next_footstep_index", Type::integer, Causality::output);
-  for (const char* n : {"next_footstep_x_m", "next_footstep_y_m", "next_footstep_z_m", "next_footstep_yaw_rad"})
-    add(n, Type::real, Causality::output);
+  for (const char* f : kFootFields) add(std::string("next_footstep_") + f, Type::real, Causality::output);
   for (int i = 0; i < kPlanSize; ++i)
-    for (const char* f : {"x_m", "y_m", "z_m", "yaw_rad"})
-      add("footstep[" + std::to_string(i) + "]." + f, Type::real, Causality::output);
+    for (const char* f : kFootFields) add("footstep[" + std::to_string(i) + "]." + f, Type::real, Causality::output);
   for (const char* n : {"qp_z_status", "qp_xy_status"}) add(n, Type::integer, Causality::output);
   add("fallback_active", Type::boolean, Causality::output);
   for (const char* n : {"fallback_kind", "fallback_count", "tick"}) add(n, Type::integer, Causality::output);
@@ -100,9 +115,44 @@ class MpcSlave final : public Slave {
  public:
   MpcSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging, std::string resources)
       : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {
-    for (const auto& v : model_info().variables) refs_[v.name] = ref(v.name);
-    plan_count_ = refs_.at("plan_count");
-    plan0_ = refs_.at("plan[0].x_m");
+    robot_ = ref("robot");
+    for (std::size_t k = 0; k < std::size(kSettings); ++k) settings_[k] = ref(kSettings[k].first);
+    footstep_adaptation_ = ref("footstep_adaptation");
+    for (int k = 0; k < 3; ++k) {
+      const std::string a = kAxes[k];
+      com_in_[k] = ref("com_" + a + "_m");
+      com_v_in_[k] = ref("com_v" + a + "_mps");
+      com_ref_[k] = ref("com_ref_" + a + "_m");
+      com_ref_v_[k] = ref("com_ref_v" + a + "_mps");
+      com_ref_a_[k] = ref("com_ref_a" + a + "_mps2");
+      zmp_[k] = ref("zmp_" + a + "_m");
+    }
+    use_measured_state_ = ref("use_measured_state");
+    use_swing_foot_ = ref("use_swing_foot");
+    swing_foot_[0] = ref("swing_foot_x_m");
+    swing_foot_[1] = ref("swing_foot_y_m");
+    plan_count_ = ref("plan_count");
+    plan0_ = ref("plan[0].x_m");
+    f_z_ = ref("f_z_N");
+    lambda_ = ref("lambda_1ps2");
+    com_height_ref_ = ref("com_height_ref_m");
+    phase_ = ref("phase");
+    support_side_ = ref("support_side");
+    phase_time_left_ = ref("phase_time_left_s");
+    next_footstep_index_ = ref("next_footstep_index");
+    for (int k = 0; k < 4; ++k) {
+      next_footstep_[k] = ref(std::string("next_footstep_") + kFootFields[k]);
+      for (int i = 0; i < kPlanSize; ++i) footstep_[i][k] = ref("footstep[" + std::to_string(i) + "]." + kFootFields[k]);
+    }
+    qp_z_status_ = ref("qp_z_status");
+    qp_xy_status_ = ref("qp_xy_status");
+    fallback_active_ = ref("fallback_active");
+    fallback_kind_ = ref("fallback_kind");
+    fallback_count_ = ref("fallback_count");
+    tick_ = ref("tick");
+    qp_z_ms_ = ref("qp_z_ms");
+    qp_xy_ms_ = ref("qp_xy_ms");
+    tick_ms_ = ref("tick_ms");
   }
 
  protected:
@@ -121,7 +171,7 @@ class MpcSlave final : public Slave {
       throw ConfigError(text);
     }
     const double tick = std::nearbyint(t / delta);
-    if (boolean(r("use_measured_state")) || !com_) com_ = measured_com();
+    if (boolean(use_measured_state_) || !com_) com_ = measured_com();
     // the runner's tick time round(k delta, 9) to the bit
     char text[64];
     std::snprintf(text, sizeof text, "%.9f", tick * delta);
@@ -143,22 +193,20 @@ class MpcSlave final : public Slave {
       plan.emplace(decode_plan(count, values_from(plan0_)));
       std::copy(values_from(plan0_), values_from(plan0_) + plan_values.size(), plan_values.begin());
     }
-    double swing[2] = {real(r("swing_foot_x_m")), real(r("swing_foot_y_m"))};
-    const mpc::MpcOutput out = mpc_->step(t_s, *com_, *plan, boolean(r("use_swing_foot")) ? swing : nullptr);
+    double swing[2] = {real(swing_foot_[0]), real(swing_foot_[1])};
+    const mpc::MpcOutput out = mpc_->step(t_s, *com_, *plan, boolean(use_swing_foot_) ? swing : nullptr);
     com_ = mpc::ComState{out.com_position_m, out.com_velocity_mps};
     write_outputs(out, plan_values, plan_size);
   }
 
  private:
-  std::size_t r(const std::string& name) const { return refs_.at(name); }
-
   const json::Value& defaults() {
     if (!defaults_) defaults_ = json::Value::parse(read_resource("mpc_defaults.json"));
     return *defaults_;
   }
 
   const json::Value& robot_entry() {
-    const std::string& robot = string(r("robot"));
+    const std::string& robot = string(robot_);
     const json::Value* entry = defaults().find(robot);
     if (entry == nullptr) {
       std::string valid;
@@ -171,10 +219,11 @@ class MpcSlave final : public Slave {
   MpcParams mpc_params() {
     MpcParams p;
     for (const auto& [name, value] : robot_entry().find("mpc")->object("mpc_defaults.json")) set_field(p, name, value);
-    p.footstep_adaptation = boolean(r("footstep_adaptation"));
-    for (const auto& [name, type] : kSettings) {
+    p.footstep_adaptation = boolean(footstep_adaptation_);
+    for (std::size_t k = 0; k < std::size(kSettings); ++k) {
+      const auto& [name, type] = kSettings[k];
       const std::string n = name;
-      const std::size_t vr = r(n);
+      const std::size_t vr = settings_[k];
       if (type == Type::string) {
         if (!string(vr).empty()) p.solver = string(vr);
       } else if (type == Type::integer) {
@@ -190,15 +239,15 @@ class MpcSlave final : public Slave {
   }
 
   mpc::ComState measured_com() {
-    const double z = real(r("com_z_m"));
+    const double z = real(com_in_[2]);
     mpc::ComState c;
     if (!(z > 0.0)) {  // nothing connected: the robot standing, at rest
-      c.position_m << real(r("com_x_m")), real(r("com_y_m")), robot_entry().find("com_height_m")->number("com_height_m");
+      c.position_m << real(com_in_[0]), real(com_in_[1]), robot_entry().find("com_height_m")->number("com_height_m");
       c.velocity_mps.setZero();
       return c;
     }
-    c.position_m << real(r("com_x_m")), real(r("com_y_m")), z;
-    c.velocity_mps << real(r("com_vx_mps")), real(r("com_vy_mps")), real(r("com_vz_mps"));
+    c.position_m << real(com_in_[0]), real(com_in_[1]), z;
+    c.velocity_mps << real(com_v_in_[0]), real(com_v_in_[1]), real(com_v_in_[2]);
     return c;
   }
 
@@ -207,14 +256,14 @@ class MpcSlave final : public Slave {
     try {
       c = measured_com();
     } catch (const std::exception&) {  // an unknown robot: the initialisation reports it
-      c.position_m << real(r("com_x_m")), real(r("com_y_m")), real(r("com_z_m"));
-      c.velocity_mps << real(r("com_vx_mps")), real(r("com_vy_mps")), real(r("com_vz_mps"));
+      c.position_m << real(com_in_[0]), real(com_in_[1]), real(com_in_[2]);
+      c.velocity_mps << real(com_v_in_[0]), real(com_v_in_[1]), real(com_v_in_[2]);
     }
     for (int k = 0; k < 3; ++k) {
-      set_output(r(std::string("com_ref_") + kAxes[k] + "_m"), c.position_m[k]);
-      set_output(r(std::string("com_ref_v") + kAxes[k] + "_mps"), c.velocity_mps[k]);
+      set_output(com_ref_[k], c.position_m[k]);
+      set_output(com_ref_v_[k], c.velocity_mps[k]);
     }
-    set_output(r("com_height_ref_m"), c.position_m[2]);
+    set_output(com_height_ref_, c.position_m[2]);
   }
 
   static bool solved(const std::string& status) {
@@ -227,20 +276,21 @@ class MpcSlave final : public Slave {
 
   void write_outputs(const mpc::MpcOutput& out, const std::vector<double>& plan_values, int count) {
     for (int k = 0; k < 3; ++k) {
-      set_output(r(std::string("com_ref_") + kAxes[k] + "_m"), out.com_position_m[k]);
-      set_output(r(std::string("com_ref_v") + kAxes[k] + "_mps"), out.com_velocity_mps[k]);
-      set_output(r(std::string("com_ref_a") + kAxes[k] + "_mps2"), out.com_acceleration_mps2[k]);
-      set_output(r(std::string("zmp_") + kAxes[k] + "_m"), out.zmp_m[k]);
+      set_output(com_ref_[k], out.com_position_m[k]);
+      set_output(com_ref_v_[k], out.com_velocity_mps[k]);
+      set_output(com_ref_a_[k], out.com_acceleration_mps2[k]);
+      set_output(zmp_[k], out.zmp_m[k]);
     }
-    set_output(r("f_z_N"), out.f_z_N);
-    set_output(r("lambda_1ps2"), out.lambda_1ps2);
-    set_output(r("com_height_ref_m"), out.com_height_ref_m);
-    const std::map<std::string, int> phases = {{"single", 0}, {"double", 1}, {"flight", 2}};
-    const std::map<std::string, int> sides = {{"both", 0}, {"left", 1}, {"right", 2}, {"none", 3}};
-    set_output(r("phase"), phases.at(out.phase));
-    set_output(r("support_side"), sides.at(out.support_side));
-    set_output(r("phase_time_left_s"), out.phase_time_left_s);
-    set_output(r("next_footstep_index"), out.next_footstep_index);
+    set_output(f_z_, out.f_z_N);
+    set_output(lambda_, out.lambda_1ps2);
+    set_output(com_height_ref_, out.com_height_ref_m);
+    const int phase = index_of(out.phase, kPhases), side = index_of(out.support_side, kSides);
+    if (phase < 0) throw std::logic_error("the MPC gave an unknown phase '" + out.phase + "'");
+    if (side < 0) throw std::logic_error("the MPC gave an unknown support side '" + out.support_side + "'");
+    set_output(phase_, phase);
+    set_output(support_side_, side);
+    set_output(phase_time_left_, out.phase_time_left_s);
+    set_output(next_footstep_index_, out.next_footstep_index);
     // the plan window as given, overwritten where the MPC adapted a footstep
     double feet[kPlanSize][4];
     for (int i = 0; i < kPlanSize; ++i)
@@ -250,13 +300,8 @@ class MpcSlave final : public Slave {
       if (j < count)
         for (int k = 0; k < 4; ++k) feet[j][k] = out.footsteps_m(n, k);
     }
-    for (int i = 0; i < kPlanSize; ++i) {
-      const std::string at = "footstep[" + std::to_string(i) + "].";
-      set_output(r(at + "x_m"), feet[i][0]);
-      set_output(r(at + "y_m"), feet[i][1]);
-      set_output(r(at + "z_m"), feet[i][2]);
-      set_output(r(at + "yaw_rad"), feet[i][3]);
-    }
+    for (int i = 0; i < kPlanSize; ++i)
+      for (int k = 0; k < 4; ++k) set_output(footstep_[i][k], feet[i][k]);
     double nxt[4];
     bool found = false;
     for (Eigen::Index n = 0; n < out.footstep_indices.size() && !found; ++n)
@@ -268,24 +313,28 @@ class MpcSlave final : public Slave {
       const int j = std::min(out.next_footstep_index, count - 1);
       for (int k = 0; k < 4; ++k) nxt[k] = feet[j][k];
     }
-    for (int k = 0; k < 4; ++k) {
-      static const char* names[] = {"next_footstep_x_m", "next_footstep_y_m", "next_footstep_z_m", "next_footstep_yaw_rad"};
-      set_output(r(names[k]), nxt[k]);
-    }
-    const std::map<std::string, int> fallbacks = {{"", 0}, {"relaxed_stability", 1}, {"shifted_previous", 2}};
-    set_output(r("qp_z_status"), solved(out.qp_z_status) ? 0 : 1);
-    set_output(r("qp_xy_status"), solved(out.qp_xy_status) ? 0 : 1);
-    set_output(r("fallback_active"), out.fallback.empty() ? 0 : 1);
-    set_output(r("fallback_kind"), fallbacks.count(out.fallback) ? fallbacks.at(out.fallback) : 2);
-    set_output(r("fallback_count"), mpc_->fallbacks());
-    set_output(r("tick"), mpc_->ticks());
-    set_output(r("qp_z_ms"), out.qp_z_ms);
-    set_output(r("qp_xy_ms"), out.qp_xy_ms);
-    set_output(r("tick_ms"), out.tick_ms);
+    for (int k = 0; k < 4; ++k) set_output(next_footstep_[k], nxt[k]);
+    const int fallback = index_of(out.fallback, kFallbacks);
+    set_output(qp_z_status_, solved(out.qp_z_status) ? 0 : 1);
+    set_output(qp_xy_status_, solved(out.qp_xy_status) ? 0 : 1);
+    set_output(fallback_active_, out.fallback.empty() ? 0 : 1);
+    set_output(fallback_kind_, fallback < 0 ? 2 : fallback);
+    set_output(fallback_count_, mpc_->fallbacks());
+    set_output(tick_, mpc_->ticks());
+    set_output(qp_z_ms_, out.qp_z_ms);
+    set_output(qp_xy_ms_, out.qp_xy_ms);
+    set_output(tick_ms_, out.tick_ms);
   }
 
-  std::map<std::string, std::size_t> refs_;
+  // value references, resolved from the table once (the plan window from plan0_ on, contiguous)
+  std::size_t robot_ = 0, settings_[std::size(kSettings)] = {}, footstep_adaptation_ = 0;
+  std::size_t com_in_[3] = {}, com_v_in_[3] = {}, use_measured_state_ = 0, use_swing_foot_ = 0, swing_foot_[2] = {};
   std::size_t plan_count_ = 0, plan0_ = 0;
+  std::size_t com_ref_[3] = {}, com_ref_v_[3] = {}, com_ref_a_[3] = {}, zmp_[3] = {};
+  std::size_t f_z_ = 0, lambda_ = 0, com_height_ref_ = 0, phase_ = 0, support_side_ = 0, phase_time_left_ = 0;
+  std::size_t next_footstep_index_ = 0, next_footstep_[4] = {}, footstep_[kPlanSize][4] = {};
+  std::size_t qp_z_status_ = 0, qp_xy_status_ = 0, fallback_active_ = 0, fallback_kind_ = 0, fallback_count_ = 0;
+  std::size_t tick_ = 0, qp_z_ms_ = 0, qp_xy_ms_ = 0, tick_ms_ = 0;
   std::optional<json::Value> defaults_;
   std::optional<mpc::IsMpc> mpc_;
   std::optional<mpc::ComState> com_;

@@ -15,8 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <iterator>
 #include <optional>
+#include <string>
 
 #include "ismpc/fmi/json.hpp"
 #include "ismpc/fmi/plan_codec.hpp"
@@ -100,12 +101,27 @@ class PlannerSlave final : public Slave {
   PlannerSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging,
                std::string resources)
       : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {
-    for (const char* n : {"robot", "terrain", "footsteps", "start_x_m", "start_y_m", "start_yaw_rad",
-                          "window_horizon_s", "vx_mps", "vy_mps", "yaw_rate_radps", "com_height_m",
-                          "use_measured_feet", "left_foot_x_m", "left_foot_y_m", "right_foot_x_m",
-                          "right_foot_y_m", "plan_count", "window_truncated", "terrain_stop"})
-      refs_[n] = ref(n);
+    robot_ = ref("robot");
+    terrain_ = ref("terrain");
+    footsteps_ = ref("footsteps");
+    start_x_ = ref("start_x_m");
+    start_y_ = ref("start_y_m");
+    start_yaw_ = ref("start_yaw_rad");
+    for (std::size_t k = 0; k < std::size(kSettings); ++k) settings_[k] = ref(std::string("planner_") + kSettings[k].first);
+    window_horizon_ = ref("window_horizon_s");
+    vx_ = ref("vx_mps");
+    vy_ = ref("vy_mps");
+    yaw_rate_ = ref("yaw_rate_radps");
+    com_height_ = ref("com_height_m");
+    use_measured_feet_ = ref("use_measured_feet");
+    left_x_ = ref("left_foot_x_m");
+    left_y_ = ref("left_foot_y_m");
+    right_x_ = ref("right_foot_x_m");
+    right_y_ = ref("right_foot_y_m");
+    plan_count_ = ref("plan_count");
     plan0_ = ref("plan[0].x_m");
+    window_truncated_ = ref("window_truncated");
+    terrain_stop_ = ref("terrain_stop");
     stop_x_ = ref("terrain_stop_x_m");
   }
 
@@ -114,10 +130,9 @@ class PlannerSlave final : public Slave {
     online_.reset();
     explicit_.reset();
     const PlannerParams params = planner_params();
-    const Terrain terrain = terrain_from_json(string(refs_["terrain"]));
-    const std::vector<planner::FootstepSpec> specs = footsteps_from_json(string(refs_["footsteps"]));
-    const planner::StartFeet start{real(refs_["start_x_m"]), real(refs_["start_y_m"]),
-                                   real(refs_["start_yaw_rad"])};
+    const Terrain terrain = terrain_from_json(string(terrain_));
+    const std::vector<planner::FootstepSpec> specs = footsteps_from_json(string(footsteps_));
+    const planner::StartFeet start{real(start_x_), real(start_y_), real(start_yaw_)};
     if (!specs.empty())
       explicit_.emplace(planner::explicit_plan(specs, start, terrain, params, start_s));
     else
@@ -131,7 +146,7 @@ class PlannerSlave final : public Slave {
  private:
   PlannerParams planner_params() const {
     const json::Value defaults = json::Value::parse(read_resource("planner_defaults.json"));
-    const std::string& robot = string(refs_.at("robot"));
+    const std::string& robot = string(robot_);
     const json::Value* values = defaults.find(robot);
     if (values == nullptr) {
       std::string valid;
@@ -140,8 +155,9 @@ class PlannerSlave final : public Slave {
     }
     PlannerParams p;
     for (const auto& [name, value] : values->object("planner_defaults.json: " + robot)) set_field(p, name, value);
-    for (const auto& [name, type] : kSettings) {
-      const std::size_t vr = ref(std::string("planner_") + name);
+    for (std::size_t k = 0; k < std::size(kSettings); ++k) {
+      const auto& [name, type] = kSettings[k];
+      const std::size_t vr = settings_[k];
       if (type == Type::string) {
         if (!string(vr).empty()) set_field(p, name, json::Value::parse("\"" + string(vr) + "\""));
       } else if (real(vr) >= 0) {
@@ -151,25 +167,24 @@ class PlannerSlave final : public Slave {
       }
     }
     // the plan must reach past the window (plus a communication step)
-    const double needed_s = real(refs_.at("window_horizon_s")) + kWindowMarginS;
+    const double needed_s = real(window_horizon_) + kWindowMarginS;
     if (p.preview_horizon_s < needed_s) p.preview_horizon_s = needed_s;
     p.validate();
     return p;
   }
 
   planner::VelocityCommand command(double t_s) const {
-    const double h = real(refs_.at("com_height_m"));
-    planner::VelocityCommand c{t_s, real(refs_.at("vx_mps")), real(refs_.at("vy_mps")),
-                               real(refs_.at("yaw_rate_radps")), std::nullopt};
+    const double h = real(com_height_);
+    planner::VelocityCommand c{t_s, real(vx_), real(vy_), real(yaw_rate_), std::nullopt};
     if (h > 0) c.com_height_m = h;
     return c;
   }
 
   // The support footsteps at the measured foot positions (a stance: their midpoint).
   std::vector<Footstep> landed(const std::vector<Footstep>& support) const {
-    if (!boolean(refs_.at("use_measured_feet"))) return support;
-    const double lx = real(refs_.at("left_foot_x_m")), ly = real(refs_.at("left_foot_y_m"));
-    const double rx = real(refs_.at("right_foot_x_m")), ry = real(refs_.at("right_foot_y_m"));
+    if (!boolean(use_measured_feet_)) return support;
+    const double lx = real(left_x_), ly = real(left_y_);
+    const double rx = real(right_x_), ry = real(right_y_);
     std::vector<Footstep> out(support);
     for (Footstep& f : out) {
       if (f.side == Side::left) { f.x_m = lx; f.y_m = ly; }
@@ -180,7 +195,7 @@ class PlannerSlave final : public Slave {
   }
 
   void update(double t_s, double step_s) {
-    const double horizon_s = real(refs_.at("window_horizon_s")) + step_s;
+    const double horizon_s = real(window_horizon_) + step_s;
     const planner::MoveFeet move = [this](const std::vector<Footstep>& s) { return landed(s); };
     if (explicit_) {
       explicit_.emplace(planner::with_support_moved(*explicit_, t_s, move));
@@ -194,21 +209,26 @@ class PlannerSlave final : public Slave {
 
   void write(const Plan& window, const std::optional<planner::TerrainStop>& stop) {
     const std::size_t count = std::min<std::size_t>(window.footsteps.size(), static_cast<std::size_t>(kPlanSize));
-    set_output(refs_["plan_count"], static_cast<double>(count));
+    set_output(plan_count_, static_cast<double>(count));
     for (std::size_t i = 0; i < kPlanSize; ++i) {
       double values[kPlanFieldCount] = {};
       if (i < count) encode_footstep(window.footsteps[i], values);
       for (std::size_t k = 0; k < kPlanFieldCount; ++k) set_output(plan0_ + i * kPlanFieldCount + k, values[k]);
     }
-    set_output(refs_["window_truncated"], window.footsteps.size() > static_cast<std::size_t>(kPlanSize) ? 1.0 : 0.0);
-    set_output(refs_["terrain_stop"], stop ? static_cast<double>(stop->kind) : 0.0);
+    set_output(window_truncated_, window.footsteps.size() > static_cast<std::size_t>(kPlanSize) ? 1.0 : 0.0);
+    set_output(terrain_stop_, stop ? static_cast<double>(stop->kind) : 0.0);
     const double stop_values[4] = {stop ? stop->x_m : 0.0, stop ? stop->y_m : 0.0,
                                    stop ? stop->value : 0.0, stop ? stop->limit : 0.0};
     for (std::size_t k = 0; k < 4; ++k) set_output(stop_x_ + k, stop_values[k]);
   }
 
-  std::map<std::string, std::size_t> refs_;
-  std::size_t plan0_ = 0, stop_x_ = 0;
+  // value references, resolved from the table once (the plan window from plan0_ on and the
+  // four terrain_stop_* reals from stop_x_ on, contiguous)
+  std::size_t robot_ = 0, terrain_ = 0, footsteps_ = 0, start_x_ = 0, start_y_ = 0, start_yaw_ = 0;
+  std::size_t settings_[std::size(kSettings)] = {}, window_horizon_ = 0;
+  std::size_t vx_ = 0, vy_ = 0, yaw_rate_ = 0, com_height_ = 0;
+  std::size_t use_measured_feet_ = 0, left_x_ = 0, left_y_ = 0, right_x_ = 0, right_y_ = 0;
+  std::size_t plan_count_ = 0, plan0_ = 0, window_truncated_ = 0, terrain_stop_ = 0, stop_x_ = 0;
   std::optional<planner::OnlinePlanner> online_;
   std::optional<Plan> explicit_;
 };
