@@ -229,9 +229,8 @@ class MpcSlave final : public Slave {
       } else if (type == Type::integer) {
         if (integer(vr) >= 1) p.max_footsteps = integer(vr);
       } else if (n == "delta_s" ? real(vr) > 0 : real(vr) >= 0) {
-        char text[40];
-        std::snprintf(text, sizeof text, "%.17g", real(vr));
-        set_field(p, n, json::Value::parse(text));
+        if (std::isinf(real(vr))) throw ConfigError("mpc." + n + " must be a finite number, got inf");
+        set_field(p, n, json::Value(real(vr)));
       }
     }
     p.validate();

@@ -14,7 +14,6 @@
 // robot descriptions.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <iterator>
 #include <optional>
 #include <string>
@@ -161,9 +160,8 @@ class PlannerSlave final : public Slave {
       if (type == Type::string) {
         if (!string(vr).empty()) set_field(p, name, json::Value::parse("\"" + string(vr) + "\""));
       } else if (real(vr) >= 0) {
-        char text[40];
-        std::snprintf(text, sizeof text, "%.17g", real(vr));
-        set_field(p, name, json::Value::parse(text));
+        if (std::isinf(real(vr))) throw ConfigError(std::string("planner.") + name + " must be a finite number, got inf");
+        set_field(p, name, json::Value(real(vr)));
       }
     }
     // the plan must reach past the window (plus a communication step)

@@ -14,6 +14,10 @@ class Value {
  public:
   enum class Kind { null, boolean, number, string, array, object };
 
+  Value() = default;  // null
+  // A number: how the FMUs hand a numeric FMI parameter to the code that reads JSON values.
+  explicit Value(double number) : kind_(Kind::number), number_(number) {}
+
   Kind kind() const { return kind_; }
   bool is_null() const { return kind_ == Kind::null; }
   bool is_number() const { return kind_ == Kind::number; }
