@@ -233,15 +233,6 @@ class PlannerSlave final : public Slave {
 
 }  // namespace
 
-const ModelInfo& model_info() {
-  static const ModelInfo info = make_info();
-  return info;
-}
-
-std::unique_ptr<Slave> make_slave(std::string instance_name, const fmi2CallbackFunctions* callbacks,
-                                  bool logging_on, std::string resources_dir) {
-  return std::make_unique<PlannerSlave>(std::move(instance_name), callbacks, logging_on,
-                                        std::move(resources_dir));
-}
+ISMPC_FMU(PlannerSlave, make_info);
 
 }  // namespace ismpc::fmi

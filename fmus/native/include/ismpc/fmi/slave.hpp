@@ -9,6 +9,8 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "fmi2Functions.h"
@@ -95,10 +97,25 @@ class Slave {
   double start_s_ = 0;
 };
 
-// Defined by each FMU: its model and a new instance of its slave.
+// Defined by each FMU (with ISMPC_FMU): its model and a new instance of its slave.
 const ModelInfo& model_info();
 std::unique_ptr<Slave> make_slave(std::string instance_name, const fmi2CallbackFunctions* callbacks,
                                   bool logging_on, std::string resources_dir);
+
+// Defines model_info() (make_info() called once) and make_slave() (a new SlaveClass, constructed
+// from the instance name, callbacks, logging flag and resources folder) of an FMU. Use it once,
+// inside namespace ismpc::fmi, followed by a semicolon:  ISMPC_FMU(MpcSlave, make_info);
+#define ISMPC_FMU(SlaveClass, make_info)                                                         \
+  const ModelInfo& model_info() {                                                                \
+    static const ModelInfo info = make_info();                                                   \
+    return info;                                                                                 \
+  }                                                                                              \
+  std::unique_ptr<Slave> make_slave(std::string instance_name, const fmi2CallbackFunctions* callbacks, \
+                                    bool logging_on, std::string resources_dir) {                \
+    return std::make_unique<SlaveClass>(std::move(instance_name), callbacks, logging_on,         \
+                                        std::move(resources_dir));                               \
+  }                                                                                              \
+  static_assert(std::is_base_of_v<Slave, SlaveClass>, #SlaveClass " must derive from Slave")
 
 // The local path of an fmuResourceLocation URI (file:///a/b, file:/a/b, percent-escapes).
 std::string path_of_uri(const std::string& uri);
