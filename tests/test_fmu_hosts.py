@@ -1,21 +1,20 @@
-"""mpc.fmu (native) outside this process's ismpc: a Python host without ismpc, and a C host with no
-Python environment at all; kinematics.fmu (pythonfmu) beside it in one interpreter."""
+"""mpc.fmu (native) outside this process's ismpc: a Python host without ismpc, and the C host
+tests/native/fmi2_host.c with no Python environment at all; kinematics.fmu (pythonfmu) beside it
+in one interpreter."""
 from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
-import zipfile
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
 
 from ismpc.fmus.fmi.plan_codec import encode_plan
 from ismpc.fmus.mpc import ComState, IsMpc
 from ismpc.robots import load_robot
+from native.host import host_spec, needs_cc, parse_host_csv, run_host, unpack_fmu
 from test_fmu_support import built_fmus, walking_plan
 
 STEPS = 30
@@ -112,101 +111,20 @@ def test_the_fmus_still_run_when_the_folder_their_modules_came_from_is_gone(fmu_
     assert np.all(np.isfinite(mpc_b)) and kin_b[-1][1] < 1e-3
 
 
-_C_HOST = r"""
-/* Minimal FMI 2.0 co-simulation master: loads one FMU binary, sets start values, steps,
-   prints the requested Reals after each step. */
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <unistd.h>
-
-typedef void *Comp;
-typedef struct {
-  void (*logger)(void *, const char *, int, const char *, const char *, ...);
-  void *(*alloc)(size_t, size_t);
-  void (*freef)(void *);
-  void *step_finished;
-  void *env;
-} Callbacks;
-
-static void logger(void *env, const char *inst, int status, const char *cat, const char *msg, ...) {
-  (void)env; (void)cat;
-  fprintf(stderr, "[%s %d] %s\n", inst, status, msg);
-}
-
-#define SYM(var, name) *(void **)(&var) = dlsym(lib, name); if (!var) { fprintf(stderr, "no %s\n", name); return 3; }
-
-int main(int argc, char **argv) {
-  if (argc < 7) { fprintf(stderr, "usage: host SO RESOURCE_URI GUID VALUES STEPS H VR...\n"); return 2; }
-  void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-  if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 4; }
-  Comp (*inst)(const char *, int, const char *, const char *, const Callbacks *, int, int);
-  int (*setup)(Comp, int, double, double, int, double);
-  int (*enter)(Comp), (*exitm)(Comp), (*term)(Comp);
-  int (*dostep)(Comp, double, double, int);
-  int (*getr)(Comp, const unsigned *, size_t, double *);
-  int (*setr)(Comp, const unsigned *, size_t, const double *);
-  int (*seti)(Comp, const unsigned *, size_t, const int *);
-  int (*setb)(Comp, const unsigned *, size_t, const int *);
-  void (*freei)(Comp);
-  SYM(inst, "fmi2Instantiate") SYM(setup, "fmi2SetupExperiment") SYM(enter, "fmi2EnterInitializationMode")
-  SYM(exitm, "fmi2ExitInitializationMode") SYM(dostep, "fmi2DoStep") SYM(getr, "fmi2GetReal")
-  SYM(setr, "fmi2SetReal") SYM(seti, "fmi2SetInteger") SYM(setb, "fmi2SetBoolean")
-  SYM(term, "fmi2Terminate") SYM(freei, "fmi2FreeInstance")
-  Callbacks cb = {logger, calloc, free, NULL, NULL};
-  Comp c = inst("host", 1, argv[3], argv[2], &cb, 0, 1);
-  if (!c) { fprintf(stderr, "fmi2Instantiate failed\n"); return 5; }
-  if (setup(c, 0, 0.0, 0.0, 0, 0.0) || enter(c)) return 6;
-  FILE *f = fopen(argv[4], "r");
-  char type; unsigned vr; double x;
-  while (f && fscanf(f, " %c %u %lf", &type, &vr, &x) == 3) {
-    int i = (int)x, st = type == 'R' ? setr(c, &vr, 1, &x) : type == 'I' ? seti(c, &vr, 1, &i) : setb(c, &vr, 1, &i);
-    if (st) { fprintf(stderr, "setting %c %u failed: %d\n", type, vr, st); return 7; }
-  }
-  if (f) fclose(f);
-  if (exitm(c)) return 8;
-  int steps = atoi(argv[5]), n = argc - 7;
-  double h = strtod(argv[6], NULL), out[16];
-  unsigned vrs[16];
-  for (int i = 0; i < n && i < 16; i++) vrs[i] = (unsigned)atoi(argv[7 + i]);
-  for (int k = 0; k < steps; k++) {
-    int st = dostep(c, k * h, h, 1);
-    if (st) { fprintf(stderr, "fmi2DoStep %d: %d\n", k, st); return 9; }
-    getr(c, vrs, (size_t)n, out);
-    for (int i = 0; i < n; i++) printf(i ? ",%.17g" : "%.17g", out[i]);
-    printf("\n");
-  }
-  term(c);
-  freei(c);
-  fflush(stdout);
-  if (dlclose(lib)) { fprintf(stderr, "dlclose: %s\n", dlerror()); return 5; }
-  return 0;  /* a plain exit: the native FMU has nothing that crashes at unload */
-}
-"""
-
-
-@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc to build the C host")
-def test_a_c_host_runs_the_fmu_with_no_python_environment(fmu_dir, expected, tmp_path):
-    host = tmp_path / "host"
-    (tmp_path / "host.c").write_text(_C_HOST)
-    subprocess.run(["gcc", "-O1", "-o", str(host), str(tmp_path / "host.c"), "-ldl"], check=True,
-                   timeout=120)
-    unpacked = tmp_path / "mpc"
-    with zipfile.ZipFile(fmu_dir / "mpc.fmu") as zf:
-        zf.extractall(unpacked)
-    md = read_model_description(str(fmu_dir / "mpc.fmu"))
-    v = {x.name: x for x in md.modelVariables}
-    lines = [f"{v[k].type[0]} {v[k].valueReference} {float(x)!r}" for k, x in _inputs().items()]
-    (tmp_path / "values.txt").write_text("\n".join(lines) + "\n")
-    args = [str(host), str(unpacked / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"),
-            (unpacked / "resources").as_uri(), md.guid, str(tmp_path / "values.txt"), str(STEPS), "0.01",
-            *(str(v[n].valueReference) for n in COM)]
-    env = {k: x for k, x in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
-
+@needs_cc
+def test_a_c_host_runs_the_fmu_with_no_python_environment(host, fmu_dir, expected, tmp_path):
+    """The C host tests/native/fmi2_host.c runs mpc.fmu alone, its environment holding no Python
+    at all: the CoM after each step equals the Python core's to 1e-9, and the host frees the
+    instance and unloads the binary without an error."""
+    mpc = unpack_fmu(fmu_dir / "mpc.fmu", tmp_path / "mpc")
+    assert not mpc.is_pythonfmu
+    spec = host_spec([mpc], 0.0, STEPS * 0.01, 0.01, set={f"mpc.{k}": x for k, x in _inputs().items()},
+                     output=[f"mpc.{n}" for n in COM])
     env = {"PATH": "/usr/bin:/bin"}      # no Python environment: the native FMU needs none
-
-    proc = subprocess.run(args, capture_output=True, text=True, env=env, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    rows = np.array([[float(x) for x in line.split(",")] for line in proc.stdout.split()])
+    done = run_host(host, spec, tmp_path, env=env)
+    assert done.returncode == 0, done.stderr
+    assert "dlclose" not in done.stderr, done.stderr
+    out = parse_host_csv(done.stdout)
+    rows = np.column_stack([out[f"mpc.{n}"] for n in COM])[1:]     # row 0: the start, before a step
     assert rows.shape == (STEPS, 3)
     assert np.max(np.abs(rows - expected)) <= 1e-9

@@ -208,7 +208,7 @@ def test_the_c_host_loads_runs_and_unloads_it_with_no_memory_error_or_leak(plann
     when the library unloads)."""
     from fmpy import read_model_description
 
-    from test_native_host import compile_host, host_spec, parse_host_csv, unpack_fmu
+    from native.host import compile_host, host_spec, parse_host_csv, unpack_fmu
 
     host = compile_host(tmp_path)
     planner = unpack_fmu(planner_fmu, tmp_path / "planner")
