@@ -10,7 +10,8 @@
 #
 # pip install (scikit-build-core, pyproject.toml) configures this same project with SKBUILD set:
 # it then builds the Python extension module ismpc._native (nanobind, bindings/python), the
-# cores that ismpc.fmus.planner calls, and installs it at the root of the ismpc package.
+# cores that ismpc.fmus.planner, ismpc.fmus.mpc and ismpc.fmus.estimator call, and installs it at
+# the root of the ismpc package.
 cmake_minimum_required(VERSION 3.18)
 project(ismpc_native LANGUAGES CXX)
 
@@ -77,6 +78,12 @@ target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
 target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
 
+add_library(ismpc_estimator_core STATIC
+  src/estimator/com_filter.cpp)
+target_include_directories(ismpc_estimator_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
+target_compile_definitions(ismpc_estimator_core PUBLIC EIGEN_MPL2_ONLY)
+target_link_libraries(ismpc_estimator_core PUBLIC ismpc_planner_core)
+
 if(FMI2_INCLUDE_DIR)
   add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp
                                src/fmi/plan_codec.cpp)
@@ -102,7 +109,7 @@ if(SKBUILD)
   find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp
-                      bindings/python/mpc.cpp)
-  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core)
+                      bindings/python/mpc.cpp bindings/python/estimator.cpp)
+  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core ismpc_estimator_core)
   install(TARGETS _native LIBRARY DESTINATION ismpc)
 endif()

@@ -12,6 +12,7 @@ namespace nb = nanobind;
 
 void bind_planner(nb::module_& m);
 void bind_mpc(nb::module_& m);
+void bind_estimator(nb::module_& m);
 
 namespace {
 
@@ -24,7 +25,7 @@ void raise_ismpc_error(const char* name, const char* what) {
 
 NB_MODULE(_native, m) {
   m.doc() = "The C++ cores of ismpc (fmus/native): the footstep planner (submodule planner) and the "
-            "IS-MPC (submodule mpc)";
+            "IS-MPC (submodule mpc), the state estimator (submodule estimator)";
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
       std::rethrow_exception(p);
@@ -38,4 +39,6 @@ NB_MODULE(_native, m) {
   bind_planner(planner);
   nb::module_ mpc = m.def_submodule("mpc", "The two-stage IS-MPC core (paper sections 3, 5, 9)");
   bind_mpc(mpc);
+  nb::module_ estimator = m.def_submodule("estimator", "The state estimator core (CoM filter, leg kinematics)");
+  bind_estimator(estimator);
 }

@@ -1,0 +1,84 @@
+// Bindings of the state estimator core (ismpc/estimator/*.hpp) for ismpc.fmus.estimator.
+//
+// Vectors cross as 3-sequences (a CoP of None: no CoP, a flight); the filter's states and
+// covariances come back as numpy arrays.
+#include <nanobind/eigen/dense.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/array.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "ismpc/estimator/com_filter.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace ismpc {
+namespace {
+
+using estimator::ComFilter;
+using V3 = std::array<double, 3>;
+
+Eigen::Vector3d vec(const V3& v) { return {v[0], v[1], v[2]}; }
+
+const estimator::AxisKalman& axis_of(const ComFilter& f, int i) {
+  if (i < 0 || i > 2) throw nb::index_error("the CoM filter's axes are 0, 1 and 2");
+  return f.axis(i);
+}
+
+Eigen::Vector3d cop_of(const std::optional<V3>& cop_m) {
+  return cop_m ? vec(*cop_m) : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
+void bind_com_filter(nb::module_& m) {
+  m.def(
+      "pendulum_transition",
+      [](double lambda_1ps2, double period_s) {
+        const estimator::Transition t = estimator::pendulum_transition(lambda_1ps2, period_s);
+        return std::make_pair(Eigen::Matrix2d(t.f), Eigen::Vector2d(t.g));
+      },
+      "lambda_1ps2"_a, "period_s"_a, "(F 2x2, g 2): state(T) = F state(0) + g u for x'' = lambda x + u");
+  nb::class_<ComFilter>(m, "ComFilter", "The CoM Kalman filter of the three axes (com_filter.hpp)")
+      .def(
+          "__init__",
+          [](ComFilter* self, double period_s, double mass_kg, const V3& com_position_m, const V3& com_velocity_mps,
+             std::optional<V3> accel_std_mps2, double position_std_m, const std::string& horizontal,
+             double disturbance_std_mps2) {
+            const estimator::HorizontalModel model = estimator::horizontal_model_of(horizontal);
+            new (self) ComFilter(period_s, mass_kg, vec(com_position_m), vec(com_velocity_mps),
+                                 accel_std_mps2 ? *accel_std_mps2 : estimator::accel_std_mps2_of(model),
+                                 position_std_m, model, disturbance_std_mps2);
+          },
+          "period_s"_a, "mass_kg"_a, "com_position_m"_a, "com_velocity_mps"_a = V3{0, 0, 0},
+          "accel_std_mps2"_a.none() = nb::none(), "position_std_m"_a = estimator::kPositionStdM,
+          "horizontal"_a = "force", "disturbance_std_mps2"_a = estimator::kDisturbanceStdMps2)
+      .def("predict", [](ComFilter& f, std::optional<V3> cop_m, const V3& force_N) { f.predict(cop_of(cop_m), vec(force_N)); },
+           "cop_m"_a.none(), "force_N"_a, "Over one period, with the mean CoP (None: a flight) and ground force")
+      .def(
+          "predicted_position_m",
+          [](const ComFilter& f, std::optional<V3> cop_m, const V3& force_N) {
+            return Eigen::Vector3d(f.predicted_position_m(cop_of(cop_m), vec(force_N)));
+          },
+          "cop_m"_a.none(), "force_N"_a, "Where predict() would put the CoM")
+      .def("update", [](ComFilter& f, const V3& com_position_m) { f.update(vec(com_position_m)); },
+           "com_position_m"_a, "Fuse a measured CoM position")
+      .def_prop_ro("position_m", [](const ComFilter& f) { return Eigen::Vector3d(f.position_m()); })
+      .def_prop_ro("velocity_mps", [](const ComFilter& f) { return Eigen::Vector3d(f.velocity_mps()); })
+      .def_prop_ro("horizontal", [](const ComFilter& f) { return std::string(horizontal_model_name(f.horizontal())); })
+      .def_rw("mass_kg", &ComFilter::mass_kg)
+      .def("state", [](const ComFilter& f, int i) { return Eigen::Vector3d(axis_of(f, i).state()); }, "axis"_a,
+           "(position, velocity, disturbance) of axis 0, 1 or 2")
+      .def("cov", [](const ComFilter& f, int i) { return Eigen::Matrix3d(axis_of(f, i).cov()); }, "axis"_a,
+           "the state covariance of axis 0, 1 or 2");
+}
+
+}  // namespace
+}  // namespace ismpc
+
+void bind_estimator(nb::module_& m) { ismpc::bind_com_filter(m); }
