@@ -1,15 +1,20 @@
 """The state estimator's C++ core (ismpc._native.estimator, fmus/native/src/estimator) against
-the Python implementation (fmus/estimator/): the CoM filter on random but physical inputs."""
+the Python implementation (fmus/estimator/): the CoM filter on random but physical inputs, the
+forward kinematics of the robot models against Pinocchio's at random configurations."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from ismpc._native import estimator as core
 from ismpc.fmus.common.constants import GRAVITY_MPS2
+from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.estimator.com_filter import ComFilter, pendulum_transition
+from ismpc.fmus.estimator.model_data import model_description
+from ismpc.robots import ROBOT_NAMES, load_robot
 
 STEP_S = 0.01
 MASS_KG = 39.0
@@ -74,3 +79,66 @@ def test_the_com_filter_is_pythons_to_1e_12(horizontal, disturbance):
 def test_an_unknown_horizontal_model_is_a_value_error():
     with pytest.raises(ValueError, match="horizontal must be one of"):
         core.ComFilter(STEP_S, MASS_KG, (0.0, 0.0, 0.8), horizontal="spring")
+
+
+def _random_configuration(model, rng) -> np.ndarray:
+    """A free-flyer pose anywhere, turned any way, and joint angles within +-1 rad."""
+    q = pin.neutral(model)
+    q[:3] = rng.uniform(-2.0, 2.0, 3)
+    quat = rng.normal(size=4)
+    q[3:7] = quat / np.linalg.norm(quat)
+    q[7:] = rng.uniform(-1.0, 1.0, model.nq - 7)
+    return q
+
+
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_the_native_robot_model_is_pinocchios_to_1e_12(name):
+    spec = load_robot(name)
+    model = pin.buildModelFromUrdf(str(spec.urdf_path), pin.JointModelFreeFlyer())
+    data = model.createData()
+    cpp = core.RobotModel(*model_description(model))
+    assert cpp.nq == model.nq
+    assert cpp.mass_kg == pin.computeTotalMass(model)
+    np.testing.assert_array_equal(cpp.neutral(), pin.neutral(model))
+    soles = [model.getFrameId(spec.left_sole_frame), model.getFrameId(spec.right_sole_frame)]
+    assert [cpp.frame_id(spec.left_sole_frame), cpp.frame_id(spec.right_sole_frame)] == soles
+    assert [cpp.q_index(j) for j in spec.joint_names] == [model.joints[model.getJointId(j)].idx_q
+                                                          for j in spec.joint_names]
+    rng, worst = np.random.default_rng(3), 0.0
+    for _ in range(50):
+        q = _random_configuration(model, rng)
+        com = pin.centerOfMass(model, data, q, False)
+        pin.updateFramePlacements(model, data)
+        cpp.forward(q)
+        pairs = [(cpp.com_m, com)]
+        for f in soles + [model.nframes - 1]:
+            rotation, translation = cpp.frame_placement(f)
+            pairs += [(rotation, data.oMf[f].rotation), (translation, data.oMf[f].translation)]
+        for a, b in pairs:
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+            worst = max(worst, float(np.max(np.abs(a - b))))
+    print(f"{name}: largest CoM or sole placement difference {worst:.3g}")
+
+
+def test_an_unaligned_revolute_joint_turns_about_its_axis():
+    model = pin.Model()
+    root = model.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "root")
+    axis = np.array([0.6, 0.0, 0.8])
+    arm = model.addJoint(root, pin.JointModelRevoluteUnaligned(*axis), pin.SE3(np.eye(3), np.array([0.1, 0, 0])), "arm")
+    for j, mass in ((root, 2.0), (arm, 0.5)):
+        model.appendBodyToJoint(j, pin.Inertia(mass, np.array([0.05, 0.02, -0.1]), np.diag([0.01, 0.02, 0.03])),
+                                pin.SE3.Identity())
+    model.addFrame(pin.Frame("tip", arm, 0, pin.SE3(np.eye(3), np.array([0.0, 0.3, 0.0])), pin.FrameType.OP_FRAME))
+    cpp, data = core.RobotModel(*model_description(model)), model.createData()
+    q = _random_configuration(model, np.random.default_rng(1))
+    com = pin.centerOfMass(model, data, q, False)
+    pin.updateFramePlacements(model, data)
+    cpp.forward(q)
+    np.testing.assert_allclose(cpp.com_m, com, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cpp.frame_placement(cpp.frame_id("tip"))[1], data.oMf[-1].translation, rtol=0, atol=1e-12)
+
+
+def test_a_missing_frame_is_a_config_error():
+    model = pin.buildModelFromUrdf(str(load_robot("op3").urdf_path), pin.JointModelFreeFlyer())
+    with pytest.raises(ConfigError, match="no frame 'l_toe'"):
+        core.RobotModel(*model_description(model)).frame_id("l_toe")

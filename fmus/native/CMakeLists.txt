@@ -78,10 +78,21 @@ target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
 target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
 
+# the estimator's forward kinematics: Pinocchio and the Boost headers it uses, header-only, from
+# the pin wheel's cmeel.prefix/include (no Pinocchio or Boost library is linked); Boost.MPL's
+# preprocessed headers stop at 20 list and vector entries, fewer than Pinocchio's joint variant
+if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/pinocchio/algorithm/center-of-mass.hpp" OR
+   NOT EXISTS "${CMEEL_INCLUDE_DIR}/boost/variant.hpp")
+  message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks Pinocchio's or Boost's headers (pip install pin)")
+endif()
 add_library(ismpc_estimator_core STATIC
-  src/estimator/com_filter.cpp)
+  src/estimator/com_filter.cpp
+  src/estimator/robot_model.cpp)
 target_include_directories(ismpc_estimator_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
+target_include_directories(ismpc_estimator_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_estimator_core PUBLIC EIGEN_MPL2_ONLY)
+set_source_files_properties(src/estimator/robot_model.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30")
 target_link_libraries(ismpc_estimator_core PUBLIC ismpc_planner_core)
 
 if(FMI2_INCLUDE_DIR)

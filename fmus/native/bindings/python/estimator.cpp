@@ -1,20 +1,26 @@
 // Bindings of the state estimator core (ismpc/estimator/*.hpp) for ismpc.fmus.estimator.
 //
 // Vectors cross as 3-sequences (a CoP of None: no CoP, a flight); the filter's states and
-// covariances come back as numpy arrays.
+// covariances come back as numpy arrays. A robot model crosses as the (joints, frames) tuples of
+// ismpc.fmus.estimator.model_data.model_description.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/array.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
 
 #include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <tuple>
+#include <vector>
 
 #include "ismpc/estimator/com_filter.hpp"
+#include "ismpc/estimator/robot_model.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -34,6 +40,44 @@ const estimator::AxisKalman& axis_of(const ComFilter& f, int i) {
 
 Eigen::Vector3d cop_of(const std::optional<V3>& cop_m) {
   return cop_m ? vec(*cop_m) : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
+using JointT = std::tuple<std::string, std::string, int, Eigen::Vector3d, Eigen::Matrix3d, Eigen::Vector3d, double,
+                          Eigen::Vector3d, Eigen::Matrix3d>;
+using FrameT = std::tuple<std::string, std::string, int, int, Eigen::Matrix3d, Eigen::Vector3d>;
+
+estimator::ModelDescription description_of(const std::vector<JointT>& joints, const std::vector<FrameT>& frames) {
+  estimator::ModelDescription d;
+  for (const auto& [name, kind, parent, axis, rotation, translation, mass, com, inertia] : joints)
+    d.joints.push_back({name, kind, parent, axis, {rotation, translation}, mass, com, inertia});
+  for (const auto& [name, kind, parent_joint, parent_frame, rotation, translation] : frames)
+    d.frames.push_back({name, kind, parent_joint, parent_frame, {rotation, translation}});
+  return d;
+}
+
+void bind_robot_model(nb::module_& m) {
+  using estimator::RobotModel;
+  nb::class_<RobotModel>(m, "RobotModel", "Forward kinematics of a robot description (robot_model.hpp)")
+      .def("__init__",
+           [](RobotModel* self, const std::vector<JointT>& joints, const std::vector<FrameT>& frames) {
+             new (self) RobotModel(description_of(joints, frames));
+           },
+           "joints"_a, "frames"_a, "the model of model_description()'s (joints, frames)")
+      .def_prop_ro("nq", &RobotModel::nq)
+      .def_prop_ro("mass_kg", &RobotModel::mass_kg)
+      .def("neutral", &RobotModel::neutral)
+      .def("frame_id", &RobotModel::frame_id, "name"_a)
+      .def("q_index", &RobotModel::q_index, "joint"_a)
+      .def("forward", &RobotModel::forward, "q"_a, "the kinematics at the configuration q")
+      .def_prop_ro("com_m", &RobotModel::com_m, "the whole-body CoM at the last forward()")
+      .def(
+          "frame_placement",
+          [](const RobotModel& r, int frame) {
+            if (frame < 0) throw nb::index_error("a frame index is >= 0");
+            const estimator::Placement p = r.frame_placement(frame);
+            return std::make_pair(p.rotation, p.translation_m);
+          },
+          "frame"_a, "(rotation 3x3, translation m) of a frame in the world at the last forward()");
 }
 
 void bind_com_filter(nb::module_& m) {
@@ -81,4 +125,7 @@ void bind_com_filter(nb::module_& m) {
 }  // namespace
 }  // namespace ismpc
 
-void bind_estimator(nb::module_& m) { ismpc::bind_com_filter(m); }
+void bind_estimator(nb::module_& m) {
+  ismpc::bind_com_filter(m);
+  ismpc::bind_robot_model(m);
+}
