@@ -23,6 +23,11 @@ anchored, from its first period with load until it leaves its spot without load;
 is reported then (NaN otherwise, as for the plant's ground truth). Readings that do not advance
 in time (a delay's first periods) leave the estimate as it was. With a sensor delay the estimate
 is of the readings' instant: no prediction to the present.
+
+The estimate is the C++ core's (ismpc._native.estimator, fmus/native/src/estimator: the same
+steps) unless StateEstimator.use_native_core is False or the terrain map is a function it cannot
+take (the core takes partial(ismpc.fmus.common.terrain.ground_height_m, terrain) or none); the
+Python implementation below is the reference of the tests.
 """
 from __future__ import annotations
 
@@ -33,7 +38,7 @@ import numpy as np
 
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.common.constants import GRAVITY_MPS2
-from ismpc.fmus.estimator import com_filter
+from ismpc.fmus.estimator import com_filter, native_core
 from ismpc.fmus.estimator.com_filter import ComFilter
 from ismpc.fmus.estimator.leg_kinematics import SIDES, LegKinematics
 
@@ -70,6 +75,10 @@ class StateEstimator:
     (leg_kinematics.py); force_noise_std_N the contact threshold; horizontal the CoM filter's
     horizontal model (com_filter.py; None: its default)."""
 
+    # the estimate is the C++ core's; False: the Python implementation (a reference path for
+    # the tests, which set it on a subclass or for the time of a check)
+    use_native_core = True
+
     def __init__(self, urdf_path: str, left_sole_frame: str, right_sole_frame: str,
                  joint_names: tuple[str, ...], period_s: float, foot_length_m: float = 0.0,
                  foot_width_m: float = 0.0, force_noise_std_N: float = 0.0, horizontal: str | None = None,
@@ -86,9 +95,18 @@ class StateEstimator:
         self.filter: ComFilter | None = None
         self._weighing: dict | None = None   # the force's integrals, the CoM z at 0 and at the last anchor
         self.estimate: Estimate | None = None
+        self._native = None
+        if self.use_native_core:
+            self._native = native_core.make_core(self.legs.model, left_sole_frame, right_sole_frame, joint_names,
+                                                 self.period_s, foot_length_m, foot_width_m, self.force_noise_std_N,
+                                                 self.horizontal, ground_height_m)
 
     def reset(self, readings, base_position_m) -> Estimate:
         """Standing still on both feet, the base link origin at base_position_m (the start pose)."""
+        if self._native is not None:
+            base = [float(x) for x in np.asarray(base_position_m, dtype=float)]
+            self.estimate = _estimate_out(self._native.reset(*native_core.readings_in(readings), base))
+            return self.estimate
         kin = self.legs.reset(base_position_m, readings.imu_orientation_quat_xyzw, readings.joint_positions_rad)
         self.filter = ComFilter(self.period_s, self.legs.mass_kg, kin.com_position_m,
                                 accel_std_mps2=self._accel_std_mps2(), horizontal=self.horizontal)
@@ -111,6 +129,9 @@ class StateEstimator:
         if self.estimate is None:
             raise ConfigError("StateEstimator.update before reset(): reset it on the robot's feet")
         if readings.t_s <= self.estimate.t_s + 1e-9:
+            return self.estimate
+        if self._native is not None:
+            self.estimate = _estimate_out(self._native.update(*native_core.readings_in(readings)))
             return self.estimate
         quat, joints = readings.imu_orientation_quat_xyzw, readings.joint_positions_rad
         offsets = self.legs.offsets(quat, joints)
@@ -182,3 +203,8 @@ class StateEstimator:
             left_sole_yaw_rad=sole["left"][1], right_sole_yaw_rad=sole["right"][1],
             left_sole_position_m=sole["left"][0], right_sole_position_m=sole["right"][0],
             stance=kin.anchored)
+
+
+def _estimate_out(d: dict) -> Estimate:
+    """The Estimate of the C++ core's fields."""
+    return Estimate(**d)

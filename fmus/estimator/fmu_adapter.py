@@ -11,7 +11,8 @@ are the estimate at t + h. The communication step must equal the control
 period delta_s. No Python exception crosses FMI: a failing step is logged and
 do_step returns False (fmi2Discard); an invalid parameter is logged with
 fmi2Error status at the initialisation, and every step then fails with that
-message.
+message. The FMU carries the Python modules of the estimator, not the extension module of its
+C++ core: its estimate is the Python implementation's (StateEstimator.use_native_core off).
 """
 from __future__ import annotations
 
@@ -20,10 +21,13 @@ import traceback
 from pythonfmu import DefaultExperiment, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
+from ismpc.fmus.estimator.estimator import StateEstimator
 from ismpc.fmus.fmi.estimator_io import (VARIABLES, make_estimator, output_values, readings_from_values,
                                          start_base)
 from ismpc.fmus.fmi.resources import bind_resources
 from ismpc.fmus.fmi.variables import initial_values, register_variables
+
+StateEstimator.use_native_core = False   # (this FMU's own copy of the class)
 
 
 class IsmpcEstimator(Fmi2Slave):

@@ -38,6 +38,7 @@ add_compile_options(-ffp-contract=off -Wall -Wextra)
 
 add_library(ismpc_planner_core STATIC
   src/common/plan.cpp
+  src/common/terrain.cpp
   src/planner/params.cpp
   src/planner/elevation.cpp
   src/planner/commands.cpp
@@ -87,7 +88,9 @@ if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/pinocchio/algorithm/center-of-mass.hpp" OR
 endif()
 add_library(ismpc_estimator_core STATIC
   src/estimator/com_filter.cpp
-  src/estimator/robot_model.cpp)
+  src/estimator/robot_model.cpp
+  src/estimator/leg_kinematics.cpp
+  src/estimator/estimator.cpp)
 target_include_directories(ismpc_estimator_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
 target_include_directories(ismpc_estimator_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_estimator_core PUBLIC EIGEN_MPL2_ONLY)

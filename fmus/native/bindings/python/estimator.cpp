@@ -2,7 +2,9 @@
 //
 // Vectors cross as 3-sequences (a CoP of None: no CoP, a flight); the filter's states and
 // covariances come back as numpy arrays. A robot model crosses as the (joints, frames) tuples of
-// ismpc.fmus.estimator.model_data.model_description.
+// ismpc.fmus.estimator.model_data.model_description; the ground the feet rest on as (patches,
+// ramps) of the planner's terrain tuples (x0, x1, y0, y1, z[, slope_deg]); an estimate as a dict
+// of the Estimate's fields (ismpc.fmus.estimator.estimator), sides as "left", "right".
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/array.h>
@@ -20,6 +22,8 @@
 #include <vector>
 
 #include "ismpc/estimator/com_filter.hpp"
+#include "ismpc/estimator/estimator.hpp"
+#include "ismpc/estimator/leg_kinematics.hpp"
 #include "ismpc/estimator/robot_model.hpp"
 
 namespace nb = nanobind;
@@ -80,6 +84,94 @@ void bind_robot_model(nb::module_& m) {
           "frame"_a, "(rotation 3x3, translation m) of a frame in the world at the last forward()");
 }
 
+using PatchT = std::tuple<double, double, double, double, double>;
+using RampT = std::tuple<double, double, double, double, double, double>;
+using GroundT = std::tuple<std::vector<PatchT>, std::vector<RampT>>;
+
+Terrain ground_of(const GroundT& ground) {
+  Terrain out;
+  for (const auto& [x0, x1, y0, y1, z] : std::get<0>(ground)) out.patches.push_back({{x0, x1}, {y0, y1}, z});
+  for (const auto& [x0, x1, y0, y1, z, slope] : std::get<1>(ground)) out.ramps.push_back({{x0, x1}, {y0, y1}, z, slope});
+  return out;
+}
+
+estimator::SensorReadings readings_of(double t_s, const Eigen::VectorXd& joints_rad, const Eigen::Vector4d& quat_xyzw,
+                                      const V3& left_force_N, const V3& right_force_N,
+                                      const std::array<double, 2>& left_cop_m, const std::array<double, 2>& right_cop_m) {
+  return {t_s, joints_rad, quat_xyzw, {vec(left_force_N), vec(right_force_N)},
+          {Eigen::Vector2d(left_cop_m[0], left_cop_m[1]), Eigen::Vector2d(right_cop_m[0], right_cop_m[1])}};
+}
+
+nb::object array_of(const Eigen::VectorXd& v) { return nb::cast(Eigen::VectorXd(v), nb::rv_policy::move); }
+
+nb::dict estimate_dict(const estimator::Estimate& e) {
+  nb::dict d;
+  d["t_s"] = e.t_s;
+  const std::pair<const char*, const Eigen::VectorXd> vectors[] = {
+      {"com_position_m", e.com_position_m}, {"com_velocity_mps", e.com_velocity_mps},
+      {"kinematic_com_m", e.kinematic_com_m}, {"zmp_m", e.zmp_m}, {"base_position_m", e.base_position_m},
+      {"base_orientation_quat_xyzw", e.base_orientation_quat_xyzw}};
+  for (const auto& [name, v] : vectors) d[name] = array_of(v);
+  d["sole_contact"] = e.sole_contact;
+  nb::list stance;
+  for (int s = 0; s < 2; ++s) {
+    const std::string side = estimator::side_name(s);
+    d[(side + "_contact").c_str()] = e.contact[s];
+    d[(side + "_sole_yaw_rad").c_str()] = e.sole_yaw_rad[s];
+    const Eigen::Vector3d& p = e.sole_position_m[s];
+    d[(side + "_sole_position_m").c_str()] = nb::make_tuple(p[0], p[1], p[2]);
+    if (e.stance[s]) stance.append(side);
+  }
+  d["stance"] = nb::tuple(stance);
+  return d;
+}
+
+void bind_state_estimator(nb::module_& m) {
+  using estimator::StateEstimator;
+  nb::class_<StateEstimator>(m, "StateEstimator", "Leg kinematics and the CoM filter of one robot (estimator.hpp)")
+      .def("__init__",
+           [](StateEstimator* self, const std::vector<JointT>& joints, const std::vector<FrameT>& frames,
+              const std::string& left_sole_frame, const std::string& right_sole_frame,
+              const std::vector<std::string>& joint_names, double period_s, double foot_length_m, double foot_width_m,
+              double force_noise_std_N, const std::string& horizontal, std::optional<GroundT> ground) {
+             estimator::LegKinematics legs(estimator::RobotModel(description_of(joints, frames)), left_sole_frame,
+                                           right_sole_frame, joint_names, foot_length_m, foot_width_m,
+                                           ground ? std::optional<Terrain>(ground_of(*ground)) : std::nullopt);
+             new (self) StateEstimator(std::move(legs), period_s, force_noise_std_N,
+                                       estimator::horizontal_model_of(horizontal));
+           },
+           "joints"_a, "frames"_a, "left_sole_frame"_a, "right_sole_frame"_a, "joint_names"_a, "period_s"_a,
+           "foot_length_m"_a, "foot_width_m"_a, "force_noise_std_N"_a, "horizontal"_a, "ground"_a.none(),
+           "the estimator of a robot model; ground None: no terrain map")
+      .def(
+          "reset",
+          [](StateEstimator& e, double t_s, const Eigen::VectorXd& joints_rad, const Eigen::Vector4d& quat_xyzw,
+             const V3& left_force_N, const V3& right_force_N, const std::array<double, 2>& left_cop_m,
+             const std::array<double, 2>& right_cop_m, const V3& base_position_m) {
+            return estimate_dict(e.reset(readings_of(t_s, joints_rad, quat_xyzw, left_force_N, right_force_N,
+                                                     left_cop_m, right_cop_m), vec(base_position_m)));
+          },
+          "t_s"_a, "joint_positions_rad"_a, "imu_orientation_quat_xyzw"_a, "left_force_N"_a, "right_force_N"_a,
+          "left_cop_m"_a, "right_cop_m"_a, "base_position_m"_a,
+          "standing still on both feet, the base link origin at base_position_m: the Estimate's fields")
+      .def(
+          "update",
+          [](StateEstimator& e, double t_s, const Eigen::VectorXd& joints_rad, const Eigen::Vector4d& quat_xyzw,
+             const V3& left_force_N, const V3& right_force_N, const std::array<double, 2>& left_cop_m,
+             const std::array<double, 2>& right_cop_m) {
+            return estimate_dict(e.update(readings_of(t_s, joints_rad, quat_xyzw, left_force_N, right_force_N,
+                                                      left_cop_m, right_cop_m)));
+          },
+          "t_s"_a, "joint_positions_rad"_a, "imu_orientation_quat_xyzw"_a, "left_force_N"_a, "right_force_N"_a,
+          "left_cop_m"_a, "right_cop_m"_a, "the estimate for one control period's readings: the Estimate's fields")
+      .def_prop_ro("period_s", &StateEstimator::period_s)
+      .def_prop_ro("touch_threshold_N", &StateEstimator::touch_threshold_N)
+      .def_prop_ro("load_threshold_N", &StateEstimator::load_threshold_N)
+      .def_prop_ro("filter_mass_kg", [](const StateEstimator& e) {
+        return e.filter() ? nb::cast(e.filter()->mass_kg) : nb::none();
+      });
+}
+
 void bind_com_filter(nb::module_& m) {
   m.def(
       "pendulum_transition",
@@ -128,4 +220,5 @@ void bind_com_filter(nb::module_& m) {
 void bind_estimator(nb::module_& m) {
   ismpc::bind_com_filter(m);
   ismpc::bind_robot_model(m);
+  ismpc::bind_state_estimator(m);
 }

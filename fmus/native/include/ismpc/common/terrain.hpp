@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace ismpc {
@@ -29,5 +30,8 @@ struct Terrain {  // no patches: flat ground at z = 0 (ramps lie on it)
   std::vector<Ramp> ramps;
   std::vector<Overhang> overhangs;
 };
+
+// Height of the highest ground surface at (x, y); none where there is no ground.
+std::optional<double> ground_height_m(const Terrain& terrain, double x_m, double y_m);
 
 }  // namespace ismpc
