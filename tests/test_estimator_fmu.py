@@ -1,5 +1,6 @@
 """estimator.fmu (FMPy) against the in-process StateEstimator on sensor readings recorded from a
-PyBullet walk; its parameter errors; its model description."""
+PyBullet walk; its parameter errors; its model description. Both builds: the pythonfmu FMU
+(the Python estimator) and the native one (the C++ core, ismpc.fmus.fmi.native_build)."""
 from __future__ import annotations
 
 import math
@@ -68,9 +69,22 @@ def recorded():
     return cfg, recorder
 
 
-@pytest.fixture(scope="module")
-def estimator_fmu(tmp_path_factory) -> Path:
-    return build_fmu("estimator", tmp_path_factory.mktemp("estimator_fmu"))
+@pytest.fixture(scope="module", params=["pythonfmu", "native"])
+def estimator_fmu(request, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp(f"estimator_fmu_{request.param}")
+    if request.param == "pythonfmu":
+        return build_fmu("estimator", out)
+    from ismpc.fmus.fmi.build import fmu_cache_dir
+    from ismpc.fmus.fmi.estimator_io import VARIABLES
+    from ismpc.fmus.fmi.native_build import build_native_fmu
+
+    cache = fmu_cache_dir()
+    cache.mkdir(parents=True, exist_ok=True)
+    return build_native_fmu("estimator", out / "estimator.fmu", VARIABLES, cache)
+
+
+def _native(fmu: Path) -> bool:
+    return not read_model_description(str(fmu)).coSimulation.needsExecutionTool
 
 
 def _difference(a, b) -> float:
@@ -130,7 +144,9 @@ def test_a_bad_estimator_parameter_is_an_fmi2_error(estimator_fmu, name, value, 
             fmu.exit_initialization()
         assert "[fmi2Error]" in str(err.value) and "invalid parameters" in str(err.value)
         assert message in str(err.value)
-        with pytest.raises(CosimError, match="fmi2DoStep .* returned fmi2Discard"):
+        # pythonfmu: a step that fails returns fmi2Discard; native: the instance stays in error
+        status = "fmi2Error" if _native(estimator_fmu) else "fmi2Discard"
+        with pytest.raises(CosimError, match=f"fmi2DoStep .* returned {status}"):
             fmu.do_step(0.0, 0.01)
     finally:
         fmu.close()

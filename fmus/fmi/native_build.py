@@ -24,17 +24,21 @@ import zipfile
 from pathlib import Path
 from typing import Iterable
 
+import numpy as np
+
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.fmi.model_description import native_model_description
 from ismpc.fmus.fmi.variables import FmiVar
 
 NATIVE_DIR = Path(__file__).resolve().parents[1] / "native"
-NATIVE_KINDS = ("planner", "mpc")
+NATIVE_KINDS = ("planner", "mpc", "estimator")
 _DESCRIPTIONS = {
     "planner": ("Footstep planner: step timing from the velocity command, walk/run, ground "
                 "patches, CoM height under overhangs; outputs the plan window plan[i]"),
     "mpc": ("Intrinsically Stable MPC for walking and running (two-stage VH-IP: QP-z on the "
             "vertical force, QP-xy on ZMP and footsteps); one tick per step"),
+    "estimator": ("State estimator: joint encoders, waist IMU and ankle force/torque sensors in; "
+                  "CoM position and velocity, ZMP, base pose and the feet on the ground out"),
 }
 
 
@@ -165,6 +169,8 @@ def _resources(kind: str) -> dict[str, bytes]:
         return {"planner_defaults.json": json.dumps(planner_defaults(), indent=1).encode()}
     if kind == "mpc":
         return {"mpc_defaults.json": json.dumps(mpc_defaults(), indent=1).encode()}
+    if kind == "estimator":
+        return {"estimator_robots.json": json.dumps(estimator_robots()).encode()}
     return {}
 
 
@@ -178,6 +184,35 @@ def mpc_defaults() -> dict[str, dict]:
     for name in ROBOT_NAMES:
         spec = load_robot(name)
         out[name] = {"mpc": dataclasses.asdict(spec.mpc_params()), "com_height_m": spec.com_height_m}
+    return out
+
+
+def estimator_robots() -> dict[str, dict]:
+    """resources/estimator_robots.json: every robot's kinematic tree (the Pinocchio model of its
+    URDF with a free-flyer root, as ismpc.fmus.estimator.model_data describes it; matrices
+    row-major), its sole frames, its joints (the q_meas[i] order) and its foot size."""
+    import pinocchio as pin
+
+    from ismpc.fmus.estimator.model_data import model_description
+    from ismpc.robots import load_robot
+    from ismpc.robots.spec import ROBOT_NAMES
+
+    def flat(a) -> list[float]:
+        return [float(x) for x in np.asarray(a, dtype=float).ravel()]   # row-major
+
+    out = {}
+    for name in ROBOT_NAMES:
+        spec = load_robot(name)
+        joints, frames = model_description(pin.buildModelFromUrdf(str(spec.urdf_path), pin.JointModelFreeFlyer()))
+        out[name] = {
+            "joints": [{"name": n, "kind": k, "parent": p, "axis": flat(axis), "rotation": flat(rot),
+                        "translation_m": flat(pos), "mass_kg": mass, "com_m": flat(com), "inertia_kgm2": flat(inertia)}
+                       for n, k, p, axis, rot, pos, mass, com, inertia in joints],
+            "frames": [{"name": n, "kind": k, "parent_joint": j, "parent_frame": f, "rotation": flat(rot),
+                        "translation_m": flat(pos)} for n, k, j, f, rot, pos in frames],
+            "left_sole_frame": spec.left_sole_frame, "right_sole_frame": spec.right_sole_frame,
+            "joint_names": list(spec.joint_names), "foot_length_m": float(spec.foot_length_m),
+            "foot_width_m": float(spec.foot_width_m)}
     return out
 
 

@@ -1,0 +1,230 @@
+// estimator.fmu: the state estimator as a native FMI 2.0 co-simulation slave. The same variables
+// as the Python table ismpc/fmus/fmi/estimator_io.py (the build checks the two agree) and the
+// same behaviour as its pythonfmu adapter had:
+//
+// The initialisation builds the estimator of the parameters and resets it on the readings set
+// during the initialisation mode (the robot standing still on both feet, its base link at
+// start_base_*): the outputs after it are the estimate at the start time. do_step(t, h) updates
+// it with the readings set before the step, those of the control period [t, t + h], so the
+// outputs are the estimate at t + h. The communication step must equal delta_s. The robots'
+// kinematic trees, sole frames, joints and foot sizes come from resources/estimator_robots.json,
+// which the build writes from the robot descriptions (the Python Pinocchio models of their
+// URDFs, ismpc/fmus/estimator/model_data.py); terrain is JSON text (empty: flat ground).
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+
+#include "ismpc/estimator/estimator.hpp"
+#include "ismpc/fmi/json.hpp"
+#include "ismpc/fmi/slave.hpp"
+#include "ismpc/fmi/terrain_text.hpp"
+
+namespace ismpc::fmi {
+
+namespace {
+
+using namespace ismpc::estimator;
+
+constexpr int kJoints = 24;  // q_meas[i], qd_meas[i]: room for the robot with the most joints
+const char* const kAxes[] = {"x", "y", "z"};
+const char* const kQuat[] = {"x", "y", "z", "w"};
+const char* const kSides[] = {"left", "right"};
+
+ModelInfo make_info() {
+  ModelInfo info{"estimator", "{8f2c61d4-5b3e-4a97-9c0e-2d7a4e1b6f35}", {}};
+  auto& v = info.variables;
+  auto add = [&](std::string name, Type type, Causality c, double start = 0, std::string text = "") {
+    v.push_back({std::move(name), type, c, start, std::move(text)});
+  };
+  const auto per_axis = [&](const std::string& prefix, const std::string& suffix, Type type, Causality c, int n = 3) {
+    for (int k = 0; k < n; ++k) add(prefix + kAxes[k] + suffix, type, c);
+  };
+  add("robot", Type::string, Causality::parameter, 0, "hrp4");
+  add("delta_s", Type::real, Causality::parameter, 0.01);
+  for (const char* n : {"foot_length_m", "foot_width_m", "force_noise_std_N"}) add(n, Type::real, Causality::parameter);
+  add("horizontal", Type::string, Causality::parameter);
+  add("terrain", Type::string, Causality::parameter);
+  per_axis("start_base_", "_m", Type::real, Causality::parameter);
+  add("readings_t_s", Type::real, Causality::input);
+  for (const char* q : {"q_meas", "qd_meas"})
+    for (int i = 0; i < kJoints; ++i) add(std::string(q) + "[" + std::to_string(i) + "]", Type::real, Causality::input);
+  for (const char* c : kQuat) add(std::string("imu_quat_") + c, Type::real, Causality::input, c[0] == 'w' ? 1.0 : 0.0);
+  per_axis("imu_angular_velocity_", "_radps", Type::real, Causality::input);
+  per_axis("imu_specific_force_", "_mps2", Type::real, Causality::input);
+  for (const char* s : kSides) per_axis(std::string(s) + "_force_", "_N", Type::real, Causality::input);
+  for (const char* s : kSides) per_axis(std::string(s) + "_cop_", "_m", Type::real, Causality::input, 2);
+  add("estimate_t_s", Type::real, Causality::output);
+  per_axis("com_position_", "_m", Type::real, Causality::output);
+  per_axis("com_velocity_", "_mps", Type::real, Causality::output);
+  per_axis("kinematic_com_", "_m", Type::real, Causality::output);
+  per_axis("zmp_", "_m", Type::real, Causality::output);
+  per_axis("base_position_", "_m", Type::real, Causality::output);
+  for (const char* c : kQuat) add(std::string("base_quat_") + c, Type::real, Causality::output);
+  for (const char* s : kSides) add(std::string(s) + "_contact", Type::boolean, Causality::output);
+  add("sole_contact", Type::boolean, Causality::output);
+  for (const char* s : kSides) add(std::string(s) + "_sole_yaw_rad", Type::real, Causality::output);
+  for (const char* s : kSides) per_axis(std::string(s) + "_sole_", "_m", Type::real, Causality::output);
+  for (const char* s : kSides) add(std::string(s) + "_placed_base", Type::boolean, Causality::output);
+  return info;
+}
+
+}  // namespace
+
+const ModelInfo& model_info() {
+  static const ModelInfo info = make_info();
+  return info;
+}
+
+namespace {
+
+// A 3-vector or a row-major 3x3 matrix of a resource entry.
+Eigen::Vector3d vector_of(const json::Value& v, const std::string& where) {
+  const auto& a = v.array(where);
+  if (a.size() != 3) throw ConfigError(where + " must have 3 numbers");
+  return {a[0].number(where), a[1].number(where), a[2].number(where)};
+}
+
+Eigen::Matrix3d matrix_of(const json::Value& v, const std::string& where) {
+  const auto& a = v.array(where);
+  if (a.size() != 9) throw ConfigError(where + " must have 9 numbers (row-major 3x3)");
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = a[static_cast<std::size_t>(i)].number(where);
+  return m;
+}
+
+const json::Value& member(const json::Value& v, const std::string& key, const std::string& where) {
+  const json::Value* m = v.find(key);
+  if (m == nullptr) throw ConfigError(where + " has no " + key);
+  return *m;
+}
+
+ModelDescription description_of(const json::Value& robot, const std::string& where) {
+  ModelDescription d;
+  for (const json::Value& j : member(robot, "joints", where).array(where + ".joints")) {
+    const std::string at = where + ".joints[" + std::to_string(d.joints.size()) + "]";
+    d.joints.push_back({member(j, "name", at).string(at), member(j, "kind", at).string(at),
+                        static_cast<int>(member(j, "parent", at).number(at)), vector_of(member(j, "axis", at), at),
+                        {matrix_of(member(j, "rotation", at), at), vector_of(member(j, "translation_m", at), at)},
+                        member(j, "mass_kg", at).number(at), vector_of(member(j, "com_m", at), at),
+                        matrix_of(member(j, "inertia_kgm2", at), at)});
+  }
+  for (const json::Value& f : member(robot, "frames", where).array(where + ".frames")) {
+    const std::string at = where + ".frames[" + std::to_string(d.frames.size()) + "]";
+    d.frames.push_back({member(f, "name", at).string(at), member(f, "kind", at).string(at),
+                        static_cast<int>(member(f, "parent_joint", at).number(at)),
+                        static_cast<int>(member(f, "parent_frame", at).number(at)),
+                        {matrix_of(member(f, "rotation", at), at), vector_of(member(f, "translation_m", at), at)}});
+  }
+  return d;
+}
+
+class EstimatorSlave final : public Slave {
+ public:
+  EstimatorSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging, std::string resources)
+      : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {
+    for (const auto& v : model_info().variables) refs_[v.name] = ref(v.name);
+  }
+
+ protected:
+  void initialise(double) override {
+    estimator_.reset();
+    estimator_.emplace(make_estimator());
+    write_outputs(estimator_->reset(readings(), vector3("start_base_", "_m")));
+  }
+
+  void step(double, double h) override {
+    const double delta = estimator_->period_s();
+    if (std::abs(h - delta) > 1e-9 * delta) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the communication step %.12g s must equal the control period delta_s = %.12g s",
+                    h, delta);
+      throw ConfigError(text);
+    }
+    write_outputs(estimator_->update(readings()));
+  }
+
+ private:
+  std::size_t r(const std::string& name) const { return refs_.at(name); }
+
+  Eigen::Vector3d vector3(const std::string& prefix, const std::string& suffix) const {
+    return {real(r(prefix + "x" + suffix)), real(r(prefix + "y" + suffix)), real(r(prefix + "z" + suffix))};
+  }
+
+  StateEstimator make_estimator() {
+    const json::Value robots = json::Value::parse(read_resource("estimator_robots.json"));
+    const std::string& robot = string(r("robot"));
+    const json::Value* entry = robots.find(robot);
+    if (entry == nullptr) {
+      std::string valid;
+      for (const auto& [name, _] : robots.object("estimator_robots.json")) valid += (valid.empty() ? "" : ", ") + name;
+      throw ConfigError("unknown robot '" + robot + "'; valid robots: " + valid);
+    }
+    const std::string where = "estimator_robots.json " + robot;
+    std::vector<std::string> joints;
+    for (const json::Value& j : member(*entry, "joint_names", where).array(where)) joints.push_back(j.string(where));
+    joint_count_ = joints.size();
+    const double length = real(r("foot_length_m")), width = real(r("foot_width_m"));
+    LegKinematics legs(RobotModel(description_of(*entry, where)), member(*entry, "left_sole_frame", where).string(where),
+                       member(*entry, "right_sole_frame", where).string(where), joints,
+                       length > 0 ? length : member(*entry, "foot_length_m", where).number(where),
+                       width > 0 ? width : member(*entry, "foot_width_m", where).number(where),
+                       terrain_from_json(string(r("terrain"))));
+    const std::string& horizontal = string(r("horizontal"));
+    if (!horizontal.empty() && horizontal != "force" && horizontal != "pendulum")
+      throw ConfigError("horizontal must be one of ['force', 'pendulum'] or empty, got '" + horizontal + "'");
+    return StateEstimator(std::move(legs), real(r("delta_s")), real(r("force_noise_std_N")),
+                          horizontal_model_of(horizontal.empty() ? "force" : horizontal));
+  }
+
+  SensorReadings readings() const {
+    SensorReadings s;
+    s.t_s = real(r("readings_t_s"));
+    s.joint_positions_rad.resize(static_cast<Eigen::Index>(joint_count_));
+    for (std::size_t i = 0; i < joint_count_; ++i)
+      s.joint_positions_rad[static_cast<Eigen::Index>(i)] = real(r("q_meas[" + std::to_string(i) + "]"));
+    for (int k = 0; k < 4; ++k) s.imu_orientation_quat_xyzw[k] = real(r(std::string("imu_quat_") + kQuat[k]));
+    for (int side = 0; side < 2; ++side) {
+      const std::string name = kSides[side];
+      s.force_N[side] = vector3(name + "_force_", "_N");
+      s.cop_m[side] = {real(r(name + "_cop_x_m")), real(r(name + "_cop_y_m"))};
+    }
+    return s;
+  }
+
+  void write_vector(const std::string& prefix, const std::string& suffix, const Eigen::VectorXd& v,
+                    const char* const* names) {
+    for (Eigen::Index k = 0; k < v.size(); ++k) set_output(r(prefix + names[k] + suffix), v[k]);
+  }
+
+  void write_outputs(const Estimate& e) {
+    set_output(r("estimate_t_s"), e.t_s);
+    write_vector("com_position_", "_m", e.com_position_m, kAxes);
+    write_vector("com_velocity_", "_mps", e.com_velocity_mps, kAxes);
+    write_vector("kinematic_com_", "_m", e.kinematic_com_m, kAxes);
+    write_vector("zmp_", "_m", e.zmp_m, kAxes);
+    write_vector("base_position_", "_m", e.base_position_m, kAxes);
+    write_vector("base_quat_", "", e.base_orientation_quat_xyzw, kQuat);
+    set_output(r("sole_contact"), e.sole_contact ? 1.0 : 0.0);
+    for (int side = 0; side < 2; ++side) {
+      const std::string name = kSides[side];
+      set_output(r(name + "_contact"), e.contact[side] ? 1.0 : 0.0);
+      set_output(r(name + "_sole_yaw_rad"), e.sole_yaw_rad[side]);
+      write_vector(name + "_sole_", "_m", e.sole_position_m[side], kAxes);
+      set_output(r(name + "_placed_base"), e.stance[side] ? 1.0 : 0.0);
+    }
+  }
+
+  std::map<std::string, std::size_t> refs_;
+  std::size_t joint_count_ = 0;
+  std::optional<StateEstimator> estimator_;
+};
+
+}  // namespace
+
+std::unique_ptr<Slave> make_slave(std::string instance_name, const fmi2CallbackFunctions* callbacks,
+                                  bool logging_on, std::string resources_dir) {
+  return std::make_unique<EstimatorSlave>(std::move(instance_name), callbacks, logging_on, std::move(resources_dir));
+}
+
+}  // namespace ismpc::fmi
