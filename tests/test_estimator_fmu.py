@@ -1,6 +1,7 @@
 """estimator.fmu (FMPy) against the in-process StateEstimator on sensor readings recorded from a
-PyBullet walk; its parameter errors; its model description. Both builds: the pythonfmu FMU
-(the Python estimator) and the native one (the C++ core, ismpc.fmus.fmi.native_build)."""
+PyBullet walk; its parameter errors; its model description. The FMU is native (the C++ core of
+the in-process estimator, ismpc.fmus.fmi.native_build); the in-process reference here is the
+Python implementation (StateEstimator.use_native_core off)."""
 from __future__ import annotations
 
 import math
@@ -10,6 +11,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
+from ismpc.fmus.estimator import StateEstimator
 from ismpc.fmus.fmi.build import build_fmu
 from ismpc.fmus.fmi.estimator_io import OUTPUTS, estimate_from_values, output_values, readings_values
 from ismpc.fmus.fmi.joints import N_JOINTS
@@ -51,7 +53,11 @@ def recorded():
     """The plant's sensor readings and the in-process estimates over SECONDS of the walk (the
     runner's loop: the MPC on its own model, pulled toward the estimate)."""
     cfg = resolve(load_scenario(SCENARIO))
-    recorder = RecordingEstimator(state_estimator(cfg))
+    StateEstimator.use_native_core = False
+    try:
+        recorder = RecordingEstimator(state_estimator(cfg))
+    finally:
+        StateEstimator.use_native_core = True
     chain = InProcessChain(cfg)
     plant = make_plant("pybullet", cfg, chain.plan, recorder)
     try:
@@ -69,22 +75,9 @@ def recorded():
     return cfg, recorder
 
 
-@pytest.fixture(scope="module", params=["pythonfmu", "native"])
-def estimator_fmu(request, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp(f"estimator_fmu_{request.param}")
-    if request.param == "pythonfmu":
-        return build_fmu("estimator", out)
-    from ismpc.fmus.fmi.build import fmu_cache_dir
-    from ismpc.fmus.fmi.estimator_io import VARIABLES
-    from ismpc.fmus.fmi.native_build import build_native_fmu
-
-    cache = fmu_cache_dir()
-    cache.mkdir(parents=True, exist_ok=True)
-    return build_native_fmu("estimator", out / "estimator.fmu", VARIABLES, cache)
-
-
-def _native(fmu: Path) -> bool:
-    return not read_model_description(str(fmu)).coSimulation.needsExecutionTool
+@pytest.fixture(scope="module")
+def estimator_fmu(tmp_path_factory) -> Path:
+    return build_fmu("estimator", tmp_path_factory.mktemp("estimator_fmu"))
 
 
 def _difference(a, b) -> float:
@@ -98,8 +91,8 @@ def _difference(a, b) -> float:
 
 def test_the_estimator_fmu_gives_the_in_process_estimates(recorded, estimator_fmu):
     """Every output of estimator.fmu, at the start and after each of the 200 control periods,
-    equals the in-process StateEstimator's on the same readings (1e-12; they are the same
-    doubles), through the weight shift and the first swing: feet leaving and bearing load,
+    equals the in-process Python StateEstimator's on the same readings (1e-12; they differ in
+    the last bits), through the weight shift and the first swing: feet leaving and bearing load,
     NaN soles and CoPs."""
     cfg, recorder = recorded
     readings, base, start = recorder.start
@@ -144,9 +137,7 @@ def test_a_bad_estimator_parameter_is_an_fmi2_error(estimator_fmu, name, value, 
             fmu.exit_initialization()
         assert "[fmi2Error]" in str(err.value) and "invalid parameters" in str(err.value)
         assert message in str(err.value)
-        # pythonfmu: a step that fails returns fmi2Discard; native: the instance stays in error
-        status = "fmi2Error" if _native(estimator_fmu) else "fmi2Discard"
-        with pytest.raises(CosimError, match=f"fmi2DoStep .* returned {status}"):
+        with pytest.raises(CosimError, match="fmi2DoStep .* returned fmi2Error"):   # it stays in error
             fmu.do_step(0.0, 0.01)
     finally:
         fmu.close()

@@ -14,7 +14,7 @@ from ismpc.fmus.fmi.build import FMUS, NATIVE, fmu_variables_markdown, host_requ
 from test_fmu_support import built_fmus
 
 KINDS = ("planner", "mpc", "kinematics", "estimator")
-PYTHON_KINDS = ("kinematics", "estimator")   # pythonfmu FMUs; planner.fmu and mpc.fmu are native
+PYTHON_KINDS = ("kinematics",)   # pythonfmu FMUs; planner.fmu, mpc.fmu and estimator.fmu are native
 
 
 @pytest.fixture(scope="session")
@@ -109,13 +109,13 @@ def test_built_fmus_are_kept_per_source_hash_and_copied(tmp_path, monkeypatch):
     from ismpc.fmus.fmi.bundle import bundle_name
 
     monkeypatch.setenv("ISMPC_CACHE_DIR", str(tmp_path / "cache"))
-    first = build_fmu("estimator", tmp_path / "a")
-    kept = list(fmu_cache_dir().glob("*/estimator.fmu"))
-    assert len(kept) == 1 and kept[0].parent.name.startswith(bundle_name(FMUS["estimator"][0]))
-    second = build_fmu("estimator", tmp_path / "b")
+    first = build_fmu("kinematics", tmp_path / "a")
+    kept = list(fmu_cache_dir().glob("*/kinematics.fmu"))
+    assert len(kept) == 1 and kept[0].parent.name.startswith(bundle_name(FMUS["kinematics"][0]))
+    second = build_fmu("kinematics", tmp_path / "b")
     assert first.read_bytes() == second.read_bytes() == kept[0].read_bytes()
-    fresh = build_fmu("estimator", tmp_path / "c", cache=False)
-    assert validate_fmu(str(fresh)) == [] and list(fmu_cache_dir().glob("*/estimator.fmu")) == kept
+    fresh = build_fmu("kinematics", tmp_path / "c", cache=False)
+    assert validate_fmu(str(fresh)) == [] and list(fmu_cache_dir().glob("*/kinematics.fmu")) == kept
 
 
 def test_native_binaries_are_compiled_once_per_source_hash(tmp_path, monkeypatch):
@@ -155,7 +155,7 @@ def test_an_fmu_built_after_loading_one_has_its_binaries(fmu_dir, tmp_path):
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, "-c", _BUILD_AFTER_LOAD, str(fmu_dir / "estimator.fmu"),
+    proc = subprocess.run([sys.executable, "-c", _BUILD_AFTER_LOAD, str(fmu_dir / "kinematics.fmu"),
                            str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     names = proc.stdout.split()

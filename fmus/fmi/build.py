@@ -1,11 +1,11 @@
 """Build the planner, MPC, kinematics and estimator FMUs (FMI 2.0 co-simulation).
 
 build_fmus(out_dir) writes out_dir/planner.fmu, mpc.fmu, kinematics.fmu and estimator.fmu.
-planner.fmu and mpc.fmu are native (C++ binaries with no Python in them,
-ismpc.fmus.fmi.native_build). kinematics.fmu and estimator.fmu are pythonfmu FMUs: each carries the ismpc modules it needs under a unique top-level name
-(ismpc.fmus.fmi.bundle), so that several FMUs share one interpreter safely and
-the host needs no ismpc installation; its modelDescription.xml is completed by
-ismpc.fmus.fmi.model_description (units, variabilities, ModelStructure) and
+planner.fmu, mpc.fmu and estimator.fmu are native (C++ binaries with no Python in them,
+ismpc.fmus.fmi.native_build). kinematics.fmu is a pythonfmu FMU: it carries the ismpc modules it
+needs under a unique top-level name (ismpc.fmus.fmi.bundle), so that several FMUs share one
+interpreter safely and the host needs no ismpc installation; its modelDescription.xml is
+completed by ismpc.fmus.fmi.model_description (units, variabilities, ModelStructure) and
 passes fmpy.validation.validate_fmu with no problem.
 """
 from __future__ import annotations
@@ -32,20 +32,16 @@ FMUS: dict[str, tuple[Bundle, str]] = {
                           _COMMON + ("fmus/kinematics", "fmus/fmi/kinematics_io.py", "fmus/fmi/joints.py",
                                      "fmus/fmi/terrain_codec.py", "robots")),
                    "ismpc.fmus.fmi.kinematics_io:VARIABLES"),
-    "estimator": (Bundle("estimator", "fmus/estimator/fmu_adapter.py",
-                         _COMMON + ("fmus/estimator", "fmus/fmi/estimator_io.py", "fmus/fmi/joints.py",
-                                    "fmus/fmi/terrain_codec.py", "robots")),
-                  "ismpc.fmus.fmi.estimator_io:VARIABLES"),
 }
 # third-party modules each FMU imports at run time (the host's PYTHONPATH must provide them)
 RUNTIME_PACKAGES = {
     "kinematics": ("numpy", "pinocchio", "proxsuite", "yaml"),
-    "estimator": ("numpy", "pinocchio", "yaml"),
 }
 
 
 # native FMUs (C++ binaries, no Python: ismpc.fmus.fmi.native_build) -> their variable table
-NATIVE = {"planner": "ismpc.fmus.fmi.planner_io:VARIABLES", "mpc": "ismpc.fmus.fmi.mpc_io:VARIABLES"}
+NATIVE = {"planner": "ismpc.fmus.fmi.planner_io:VARIABLES", "mpc": "ismpc.fmus.fmi.mpc_io:VARIABLES",
+          "estimator": "ismpc.fmus.fmi.estimator_io:VARIABLES"}
 KINDS = ("planner", "mpc", "kinematics", "estimator")
 
 
@@ -205,19 +201,21 @@ def host_requirements_markdown() -> str:
     py = f"python{version}"
     packages = sorted({p for ps in RUNTIME_PACKAGES.values() for p in ps})
     return (
-        "**planner.fmu and mpc.fmu are native**: each binary (`binaries/linux64/planner.so`, "
-        "`mpc.so`) is the component's C++ core (`fmus/native/`) with the FMI 2.0 functions, and "
+        "**planner.fmu, mpc.fmu and estimator.fmu are native**: each binary "
+        "(`binaries/linux64/planner.so`, `mpc.so`, `estimator.so`) is the component's C++ core "
+        "(`fmus/native/`) with the FMI 2.0 functions, and "
         "needs nothing of the host but its C library (the C++ runtime is linked in; each exports "
         "only the `fmi2*` functions). Any FMI 2.0 co-simulation host loads them as they are: unzip, "
         "`dlopen` the binary, pass the `resources` folder's `file://` URI to `fmi2Instantiate` (the "
-        "robots' defaults are read from there). planner.fmu's `terrain` and `footsteps` parameters "
-        "take JSON text with the keys of the scenario file's sections; mpc.fmu's communication "
-        "step must be its sampling time `delta_s` (the default experiment's 0.01 s for HRP-4). A "
+        "robots' defaults and kinematic trees are read from there). planner.fmu's `terrain` and "
+        "`footsteps` parameters and estimator.fmu's `terrain` take JSON text with the keys of the "
+        "scenario file's sections; the communication step of mpc.fmu and estimator.fmu must be "
+        "their `delta_s` (the default experiment's 0.01 s for HRP-4). A "
         "bad parameter makes `fmi2ExitInitializationMode` return `fmi2Error`, and a failed step "
         "`fmi2DoStep`, each after a `logStatusError` message saying what failed and where; the "
         "instance then takes only `fmi2Reset`, `fmi2Terminate` and `fmi2FreeInstance`.\n\n"
-        "**kinematics.fmu and estimator.fmu are pythonfmu FMUs** (their C++ cores are not "
-        "written yet): their binary (`binaries/linux64/<model>.so`) embeds a "
+        "**kinematics.fmu is a pythonfmu FMU** (its C++ core is not written yet): its binary "
+        "(`binaries/linux64/<model>.so`) embeds a "
         f"CPython interpreter but does not link it. A Python host (FMPy, libcosimpy) already has "
         "one. Any other host (a C/C++ master, a Modelica tool, the OSP `cosim` CLI, ...) must "
         f"provide a CPython {version} built as a shared library, through these environment "
@@ -234,7 +232,7 @@ def host_requirements_markdown() -> str:
         + f"); with a virtual environment's `python`, `<venv>/lib/python{version}/site-packages`.\n\n"
         "A Python whose libpython sits in `<prefix>/lib` finds its prefix and default "
         "site-packages without the last two (as tested), but a venv's packages are only found "
-        "through PYTHONPATH. The ismpc package itself is not needed: each FMU carries its own "
+        "through PYTHONPATH. The ismpc package itself is not needed: the FMU carries its own "
         "copy of the modules it uses under a unique name (`resources/ismpc_<kind>_<hash>/`), and "
         "pythonfmu's own module (`resources/pythonfmu/`).\n\n"
         "One interpreter serves every FMU of the process, so all FMUs of a process use the same "
