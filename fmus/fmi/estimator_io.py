@@ -1,29 +1,26 @@
-"""The estimator FMU interface: its variables and the mapping to the state estimator core.
+"""The estimator FMU interface: its variables and the host's mapping to them.
 
-Pure data mapping (no FMI calls). The inputs are the fields of one control period's
-SensorReadings (ismpc.fmus.estimator.readings): the encoders q_meas[i], qd_meas[i] in the
+Pure data mapping (no FMI calls); the FMU itself is native (fmus/native/fmi/estimator_fmu.cpp,
+whose compiled-in table the build checks against VARIABLES). The inputs are the fields of one
+control period's SensorReadings (ismpc.fmus.estimator.readings): the encoders q_meas[i], qd_meas[i] in the
 robot's URDF joint order (ismpc.fmus.fmi.joints), the waist IMU and the two ankle force/torque
 sensors. The outputs are the fields of the Estimate (ismpc.fmus.estimator.estimator), vectors
 as one scalar per axis. readings_values() and estimate_from_values() are the host's side of the
-same mapping: a SensorReadings to input values, output values to an Estimate.
+mapping: a SensorReadings to input values, output values to an Estimate.
 """
 from __future__ import annotations
 
-from functools import partial
 from typing import Any, Mapping
 
 import numpy as np
 
-from ismpc.fmus.common.errors import ConfigError
-from ismpc.fmus.common.terrain import ground_height_m
 from ismpc.fmus.estimator import com_filter
-from ismpc.fmus.estimator.estimator import Estimate, StateEstimator
+from ismpc.fmus.estimator.estimator import Estimate
 from ismpc.fmus.estimator.leg_kinematics import SIDES
 from ismpc.fmus.estimator.readings import SensorReadings
-from ismpc.fmus.fmi.joints import JOINT_NAMES, N_JOINTS, joint_text
-from ismpc.fmus.fmi.terrain_codec import terrain_from_text
+from ismpc.fmus.fmi.joints import N_JOINTS, joint_text
 from ismpc.fmus.fmi.variables import FmiVar, check_unique
-from ismpc.robots import ROBOT_NAMES, load_robot
+from ismpc.robots import ROBOT_NAMES
 
 _AXES = ("x", "y", "z")
 _QUAT = ("x", "y", "z", "w")
@@ -40,8 +37,8 @@ PARAMETERS = (
     FmiVar("horizontal", "String", "parameter", "horizontal model of the CoM filter: "
            f"{' or '.join(sorted(com_filter.ACCEL_STD_MPS2))}; empty: {com_filter.HORIZONTAL_MODEL}",
            start=""),
-    FmiVar("terrain", "String", "parameter", "terrain as YAML or JSON (the planner's terrain "
-           "parameter): the ground the anchored feet rest on; empty: flat ground at z = 0", start=""),
+    FmiVar("terrain", "String", "parameter", "terrain as JSON (the planner's terrain parameter): "
+           "the ground the anchored feet rest on; empty: flat ground at z = 0", start=""),
     *(FmiVar(f"start_base_{a}_m", "Real", "parameter", f"base link origin at the start, standing "
              f"still on both feet, {a}, world frame", unit="m", start=0.0) for a in _AXES),
 )
@@ -96,47 +93,8 @@ OUTPUTS = (
 VARIABLES = check_unique(PARAMETERS + INPUTS + OUTPUTS)
 
 
-def make_estimator(values: Mapping[str, Any]) -> StateEstimator:
-    """The estimator of the robot parameter (ConfigError for an unknown robot, a non-positive
-    period, a negative force noise, an unknown horizontal model or bad terrain text)."""
-    spec = load_robot(str(values["robot"]))
-    noise = float(values["force_noise_std_N"])
-    if not noise >= 0.0:
-        raise ConfigError(f"force_noise_std_N must be >= 0, got {noise!r}")
-    horizontal = str(values["horizontal"]).strip() or None
-    if horizontal is not None and horizontal not in com_filter.ACCEL_STD_MPS2:
-        raise ConfigError(f"horizontal must be one of {sorted(com_filter.ACCEL_STD_MPS2)} or empty, "
-                          f"got {horizontal!r}")
-    length, width = float(values["foot_length_m"]), float(values["foot_width_m"])
-    terrain = terrain_from_text(str(values["terrain"]))
-    return StateEstimator(spec.urdf_path, spec.left_sole_frame, spec.right_sole_frame, spec.joint_names,
-                          float(values["delta_s"]), length if length > 0 else spec.foot_length_m,
-                          width if width > 0 else spec.foot_width_m, noise, horizontal,
-                          partial(ground_height_m, terrain))
-
-
-def start_base(values: Mapping[str, Any]) -> np.ndarray:
-    return np.array([values[f"start_base_{a}_m"] for a in _AXES], dtype=float)
-
-
 def _vector(values: Mapping[str, Any], names) -> np.ndarray:
     return np.array([values[n] for n in names], dtype=float)
-
-
-def readings_from_values(values: Mapping[str, Any], robot: str) -> SensorReadings:
-    """The SensorReadings of the inputs (the robot's joints of q_meas[i], qd_meas[i])."""
-    n = len(JOINT_NAMES[robot])
-    return SensorReadings(
-        t_s=float(values["readings_t_s"]),
-        joint_positions_rad=_vector(values, (f"q_meas[{i}]" for i in range(n))),
-        joint_velocities_radps=_vector(values, (f"qd_meas[{i}]" for i in range(n))),
-        imu_orientation_quat_xyzw=_vector(values, (f"imu_quat_{c}" for c in _QUAT)),
-        imu_angular_velocity_radps=_vector(values, (f"imu_angular_velocity_{a}_radps" for a in _AXES)),
-        imu_specific_force_mps2=_vector(values, (f"imu_specific_force_{a}_mps2" for a in _AXES)),
-        left_force_N=_vector(values, (f"left_force_{a}_N" for a in _AXES)),
-        right_force_N=_vector(values, (f"right_force_{a}_N" for a in _AXES)),
-        left_cop_m=_vector(values, (f"left_cop_{a}_m" for a in _AXES[:2])),
-        right_cop_m=_vector(values, (f"right_cop_{a}_m" for a in _AXES[:2])))
 
 
 def readings_values(r: SensorReadings) -> dict[str, float]:
