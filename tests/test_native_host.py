@@ -1,5 +1,6 @@
 """The plain-C FMI 2.0 co-simulation host tests/native/fmi2_host.c: it builds warning-free, runs
-planner.fmu as FMPy does, and reports a missing binary or symbol with exit status 4.
+planner.fmu as FMPy does, the chain planner -> mpc and estimator.fmu with no Python, and reports
+a missing binary or symbol with exit status 4.
 
 The helpers make a chained run a few lines (FMU names are plain words; a variable is named
 "FMU.VARIABLE", split at the first dot):
@@ -450,3 +451,58 @@ def test_the_host_chains_the_native_planner_and_mpc_with_no_python(host, planner
     mg = 38.06 * 9.81
     assert np.all(np.abs(fz[1:] - mg) < 0.2 * mg)
     assert zy[late].max() > 0.05 and zy[late].min() < -0.05          # feet at +-0.125 m
+
+
+@pytest.fixture(scope="module")
+def estimator_fmu(tmp_path_factory) -> Path:
+    """The project's estimator.fmu (zipped, native)."""
+    from ismpc.fmus.fmi.build import build_fmu
+
+    return build_fmu("estimator", tmp_path_factory.mktemp("estimator_fmu"))
+
+
+ESTIMATE_OUT = ["com_position_x_m", "com_position_z_m", "kinematic_com_z_m", "zmp_x_m", "base_position_z_m",
+                "left_sole_y_m", "right_sole_yaw_rad", "left_contact", "right_placed_base"]
+
+
+def test_the_host_runs_the_native_estimator_fmu_with_no_python(host, estimator_fmu, tmp_path):
+    """estimator.fmu in the C host, with an environment holding no Python: the OP3 standing in
+    its start posture with half its weight on each foot. Every row is the in-process Python
+    StateEstimator's estimate on those readings to 1e-12 (the readings' time does not advance:
+    the start estimate holds)."""
+    from functools import partial
+
+    from ismpc.fmus.common.terrain import Terrain, ground_height_m
+    from ismpc.fmus.estimator import SensorReadings, StateEstimator
+    from ismpc.fmus.fmi.estimator_io import output_values, readings_values
+    from ismpc.robots import load_robot
+
+    spec = load_robot("op3")
+    StateEstimator.use_native_core = False
+    try:
+        python = StateEstimator(spec.urdf_path, spec.left_sole_frame, spec.right_sole_frame, spec.joint_names,
+                                0.01, spec.foot_length_m, spec.foot_width_m,
+                                ground_height_m=partial(ground_height_m, Terrain()))
+    finally:
+        StateEstimator.use_native_core = True
+    half_weight = np.array([0.0, 0.0, python.legs.mass_kg * 9.81 / 2])
+    n = len(spec.joint_names)
+    readings = SensorReadings(
+        0.0, np.array([spec.initial_posture_rad.get(j, 0.0) for j in spec.joint_names]), np.zeros(n),
+        np.array([0.0, 0.0, 0.0, 1.0]), np.zeros(3), np.array([0.0, 0.0, 9.81]), half_weight, half_weight,
+        np.zeros(2), np.zeros(2))
+    want = output_values(python.reset(readings, (0.1, -0.2, 0.25)))
+
+    fmu = unpack_fmu(estimator_fmu, tmp_path / "estimator")
+    assert not fmu.is_pythonfmu
+    values = {"robot": "op3", "start_base_x_m": 0.1, "start_base_y_m": -0.2, "start_base_z_m": 0.25,
+              **readings_values(readings)}
+    spec_text = host_spec([fmu], 0.0, 0.5, 0.01, set={f"estimator.{k}": v for k, v in values.items()},
+                          output=[f"estimator.{n}" for n in ESTIMATE_OUT])
+    done = run_host(host, spec_text, tmp_path, env={"PATH": "/usr/bin:/bin"})
+    assert done.returncode == 0, done.stderr[-3000:]
+    out = parse_host_csv(done.stdout)
+    assert len(out["time"]) == 51
+    for name in ESTIMATE_OUT:
+        np.testing.assert_allclose(out[f"estimator.{name}"], float(want[name]), rtol=0, atol=1e-12, err_msg=name)
+    assert want["left_contact"] and want["right_placed_base"] and abs(want["zmp_x_m"] - 0.1) < 0.05   # under the base
