@@ -10,7 +10,8 @@
 #
 # pip install (scikit-build-core, pyproject.toml) configures this same project with SKBUILD set:
 # it then builds the Python extension module ismpc._native (nanobind, bindings/python), the
-# cores that ismpc.fmus.planner calls, and installs it at the root of the ismpc package.
+# cores that ismpc.fmus.planner, ismpc.fmus.mpc and ismpc.fmus.estimator call, and installs it at
+# the root of the ismpc package.
 cmake_minimum_required(VERSION 3.18)
 project(ismpc_native LANGUAGES CXX)
 
@@ -37,6 +38,7 @@ add_compile_options(-ffp-contract=off -Wall -Wextra)
 
 add_library(ismpc_planner_core STATIC
   src/common/plan.cpp
+  src/common/terrain.cpp
   src/planner/params.cpp
   src/planner/elevation.cpp
   src/planner/commands.cpp
@@ -77,6 +79,25 @@ target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
 target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
 
+# the estimator's forward kinematics: Pinocchio and the Boost headers it uses, header-only, from
+# the pin wheel's cmeel.prefix/include (no Pinocchio or Boost library is linked); Boost.MPL's
+# preprocessed headers stop at 20 list and vector entries, fewer than Pinocchio's joint variant
+if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/pinocchio/algorithm/center-of-mass.hpp" OR
+   NOT EXISTS "${CMEEL_INCLUDE_DIR}/boost/variant.hpp")
+  message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks Pinocchio's or Boost's headers (pip install pin)")
+endif()
+add_library(ismpc_estimator_core STATIC
+  src/estimator/com_filter.cpp
+  src/estimator/robot_model.cpp
+  src/estimator/leg_kinematics.cpp
+  src/estimator/estimator.cpp)
+target_include_directories(ismpc_estimator_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
+target_include_directories(ismpc_estimator_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
+target_compile_definitions(ismpc_estimator_core PUBLIC EIGEN_MPL2_ONLY)
+set_source_files_properties(src/estimator/robot_model.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30")
+target_link_libraries(ismpc_estimator_core PUBLIC ismpc_planner_core)
+
 if(FMI2_INCLUDE_DIR)
   add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp
                                src/fmi/plan_codec.cpp)
@@ -95,6 +116,8 @@ if(FMI2_INCLUDE_DIR)
   ismpc_fmu(planner fmi/planner_fmu.cpp)
   ismpc_fmu(mpc fmi/mpc_fmu.cpp)
   target_link_libraries(mpc PRIVATE ismpc_mpc_core)
+  ismpc_fmu(estimator fmi/estimator_fmu.cpp)
+  target_link_libraries(estimator PRIVATE ismpc_estimator_core)
 endif()
 
 # the Python extension module ismpc._native: only when pip (scikit-build-core) builds the package
@@ -102,7 +125,7 @@ if(SKBUILD)
   find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp
-                      bindings/python/mpc.cpp)
-  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core)
+                      bindings/python/mpc.cpp bindings/python/estimator.cpp)
+  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core ismpc_estimator_core)
   install(TARGETS _native LIBRARY DESTINATION ismpc)
 endif()
