@@ -39,7 +39,14 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class WholeBodyIk:
-    """Differential IK for a floating-base humanoid; holds the model and one QP workspace."""
+    """Differential IK for a floating-base humanoid; holds the model and one QP workspace.
+
+    use_native_core: solve() runs on the C++ core (ismpc._native.kinematics, the same steps), a
+    class attribute; off by default while kinematics.fmu embeds this Python implementation, so
+    that an in-process run and a run through the FMU stay the same run.
+    """
+
+    use_native_core = False
 
     def __init__(self, model: pin.Model, left_sole_frame: str, right_sole_frame: str,
                  torso_frame: str, reference_posture_rad: np.ndarray | None = None,
@@ -75,6 +82,7 @@ class WholeBodyIk:
         posture = np.zeros(self.n_joints) if reference_posture_rad is None else reference_posture_rad
         self.reference_posture_rad = np.clip(np.asarray(posture, dtype=float), self.lower_rad, self.upper_rad)
         self._qp = None
+        self._native = None
 
     @classmethod
     def from_urdf(cls, urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
@@ -227,6 +235,8 @@ class WholeBodyIk:
 
         The result carries the kinematics (with Jacobians) at the returned configuration.
         """
+        if self.use_native_core:
+            return self._solve_native(q, targets, max_iterations, tolerance_m, tolerance_rad)
         q = np.array(q, dtype=float)
         kin = self.kinematics(q)
         errors = self.errors(q, targets, kin)
@@ -237,6 +247,34 @@ class WholeBodyIk:
             errors = self.errors(q, targets, kin)
             iterations += 1
         return IkResult(q, errors, iterations, self._within(errors, tolerance_m, tolerance_rad), kin)
+
+    def _solve_native(self, q, targets: IkTargets, max_iterations: int, tolerance_m: float,
+                      tolerance_rad: float) -> IkResult:
+        if self._native is None or self._native[1] != self.weights:   # built with these weights
+            from dataclasses import asdict
+
+            from ismpc._native import kinematics as core
+            from ismpc.fmus.estimator.model_data import model_description
+
+            joints, frames = model_description(self.model)
+            names = {role: self.model.frames[fid].name for role, fid in self._frames.items()}
+            self._native = (core.WholeBodyIk(joints, frames, names["left"], names["right"], names["torso"],
+                                             self.lower_rad, self.upper_rad, self.reference_posture_rad,
+                                             asdict(self.weights), names.get("waist")), self.weights)
+        native = self._native[0]
+        native.reference_posture_rad = self.reference_posture_rad   # callers may have changed it
+        left, right = targets.left_sole_in_world, targets.right_sole_in_world
+        posture = None if targets.posture_rad is None else np.asarray(targets.posture_rad, dtype=float)
+        waist = None if targets.waist_rotation_in_world is None else np.asarray(targets.waist_rotation_in_world, dtype=float)
+        q_out, e, iterations, converged, k = native.solve(
+            np.asarray(q, dtype=float), np.asarray(targets.com_position_m, dtype=float), left.rotation,
+            left.translation, right.rotation, right.translation,
+            np.asarray(targets.torso_rotation_in_world, dtype=float), posture, waist,
+            float(targets.left_weight), float(targets.right_weight), [int(j) for j in targets.fixed_joints],
+            int(max_iterations), float(tolerance_m), float(tolerance_rad))
+        kin = TaskKinematics(k[0], k[1], pin.SE3(k[2], k[3]), k[4], pin.SE3(k[5], k[6]), k[7], k[8], k[9],
+                             k[10], k[11])
+        return IkResult(q_out, TaskErrors(*e), iterations, converged, kin)
 
     def velocities(self, kin: TaskKinematics, com_velocity_mps: np.ndarray, left_sole_twist: np.ndarray,
                    right_sole_twist: np.ndarray, left_weight: float = 1.0, right_weight: float = 1.0,

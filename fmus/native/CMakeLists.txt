@@ -86,14 +86,22 @@ if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/pinocchio/algorithm/center-of-mass.hpp" OR
   message(FATAL_ERROR "CMEEL_INCLUDE_DIR='${CMEEL_INCLUDE_DIR}' lacks Pinocchio's or Boost's headers (pip install pin)")
 endif()
 add_library(ismpc_estimator_core STATIC
+  src/common/pinocchio_model.cpp
   src/estimator/com_filter.cpp
   src/estimator/robot_model.cpp)
 target_include_directories(ismpc_estimator_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
 target_include_directories(ismpc_estimator_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_estimator_core PUBLIC EIGEN_MPL2_ONLY)
-set_source_files_properties(src/estimator/robot_model.cpp PROPERTIES COMPILE_DEFINITIONS
+set(ISMPC_PINOCCHIO_SOURCES src/common/pinocchio_model.cpp src/estimator/robot_model.cpp
+                            src/kinematics/whole_body_ik.cpp)
+set_source_files_properties(${ISMPC_PINOCCHIO_SOURCES} PROPERTIES COMPILE_DEFINITIONS
   "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30")
 target_link_libraries(ismpc_estimator_core PUBLIC ismpc_planner_core)
+
+# the kinematic controller's whole-body IK: Pinocchio as above, ProxQP for the joint-limit box
+add_library(ismpc_kinematics_core STATIC src/kinematics/whole_body_ik.cpp)
+target_include_directories(ismpc_kinematics_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
+target_link_libraries(ismpc_kinematics_core PUBLIC ismpc_estimator_core)
 
 if(FMI2_INCLUDE_DIR)
   add_library(ismpc_fmi STATIC src/fmi/slave.cpp src/fmi/json.cpp src/fmi/terrain_text.cpp
@@ -120,7 +128,9 @@ if(SKBUILD)
   find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp
-                      bindings/python/mpc.cpp bindings/python/estimator.cpp)
-  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core ismpc_estimator_core)
+                      bindings/python/mpc.cpp bindings/python/estimator.cpp
+                      bindings/python/kinematics.cpp)
+  target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core ismpc_estimator_core
+                        ismpc_kinematics_core)
   install(TARGETS _native LIBRARY DESTINATION ismpc)
 endif()

@@ -21,6 +21,7 @@
 
 #include "ismpc/estimator/com_filter.hpp"
 #include "ismpc/estimator/robot_model.hpp"
+#include "robot_description.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -40,19 +41,6 @@ const estimator::AxisKalman& axis_of(const ComFilter& f, int i) {
 
 Eigen::Vector3d cop_of(const std::optional<V3>& cop_m) {
   return cop_m ? vec(*cop_m) : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-}
-
-using JointT = std::tuple<std::string, std::string, int, Eigen::Vector3d, Eigen::Matrix3d, Eigen::Vector3d, double,
-                          Eigen::Vector3d, Eigen::Matrix3d>;
-using FrameT = std::tuple<std::string, std::string, int, int, Eigen::Matrix3d, Eigen::Vector3d>;
-
-estimator::ModelDescription description_of(const std::vector<JointT>& joints, const std::vector<FrameT>& frames) {
-  estimator::ModelDescription d;
-  for (const auto& [name, kind, parent, axis, rotation, translation, mass, com, inertia] : joints)
-    d.joints.push_back({name, kind, parent, axis, {rotation, translation}, mass, com, inertia});
-  for (const auto& [name, kind, parent_joint, parent_frame, rotation, translation] : frames)
-    d.frames.push_back({name, kind, parent_joint, parent_frame, {rotation, translation}});
-  return d;
 }
 
 void bind_robot_model(nb::module_& m) {

@@ -13,6 +13,7 @@ namespace nb = nanobind;
 void bind_planner(nb::module_& m);
 void bind_mpc(nb::module_& m);
 void bind_estimator(nb::module_& m);
+void bind_kinematics(nb::module_& m);
 
 namespace {
 
@@ -25,7 +26,8 @@ void raise_ismpc_error(const char* name, const char* what) {
 
 NB_MODULE(_native, m) {
   m.doc() = "The C++ cores of ismpc (fmus/native): the footstep planner (submodule planner) and the "
-            "IS-MPC (submodule mpc), the state estimator (submodule estimator)";
+            "IS-MPC (submodule mpc), the state estimator (submodule estimator), the whole-body IK "
+            "(submodule kinematics)";
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
       std::rethrow_exception(p);
@@ -41,4 +43,6 @@ NB_MODULE(_native, m) {
   bind_mpc(mpc);
   nb::module_ estimator = m.def_submodule("estimator", "The state estimator core (CoM filter, leg kinematics)");
   bind_estimator(estimator);
+  nb::module_ kinematics = m.def_submodule("kinematics", "The whole-body IK core of the kinematic controller");
+  bind_kinematics(kinematics);
 }
