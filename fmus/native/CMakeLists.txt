@@ -79,7 +79,7 @@ target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_compile_definitions(ismpc_mpc_core PUBLIC EIGEN_MPL2_ONLY)
 target_link_libraries(ismpc_mpc_core PUBLIC ismpc_planner_core)
 
-# the estimator's forward kinematics: Pinocchio and the Boost headers it uses, header-only, from
+# forward kinematics (the estimator, the IK): Pinocchio and the Boost headers it uses, header-only, from
 # the pin wheel's cmeel.prefix/include (no Pinocchio or Boost library is linked); Boost.MPL's
 # preprocessed headers stop at 20 list and vector entries, fewer than Pinocchio's joint variant
 if(NOT EXISTS "${CMEEL_INCLUDE_DIR}/pinocchio/algorithm/center-of-mass.hpp" OR
