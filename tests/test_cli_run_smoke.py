@@ -17,8 +17,6 @@ def test_there_are_scenarios():
 
 # general scenarios (scenarios/general/) the IS-MPC does not yet take on its own model, as measured
 FAILS_ON_MODEL = {
-    "hrp4_run_stop": "the command's step from 1.0 m/s to 0 at 8 s: QP-xy infeasible from 8.2 s "
-                     "(104 failures), the CoM leaves the support footstep at 9.04 s",
     "hrp4_walk_push_lateral": "(0, 100, 0) N for 0.1 s: QP-xy infeasible, the CoM leaves the support "
                               "footstep at 6.22 s ((0, 60, 0) N, hrp4_push_walk, passes)",
     "op3_walk_push": "(0, 8, 0) N for 0.1 s: QP-xy infeasible, the CoM leaves the support footstep at 6.8 s",

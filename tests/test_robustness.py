@@ -312,7 +312,8 @@ def test_small_bench_on_the_model_plant(tmp_path, capsys):
     assert "overall pass rate 0.00 (0/3 runs)" in out and "run_push--push-later-0.1s: min_progress_m" in out
 
 
-def test_readme_and_docs_show_the_default_set():
+def test_docs_show_the_default_set_and_the_readme_links_it():
     table = markdown_table().strip()
-    for doc in ("README.md", "docs/robustness.md"):
-        assert table in (ROOT / doc).read_text(), f"{doc}'s perturbation table is not markdown_table()'s"
+    assert table in (ROOT / "docs/robustness.md").read_text(), \
+        "docs/robustness.md's perturbation table is not markdown_table()'s"
+    assert "(docs/robustness.md)" in (ROOT / "README.md").read_text()

@@ -84,7 +84,13 @@ def test_criteria_cover_fall_progress_height_speed_and_overhangs(path):
         # (error = that mean) fails it
         n = 1000
         times = [s.duration_s * (0.5 + 0.5 * (i + 0.5) / n) for i in range(n)]
-        mean_mps = sum(abs(_command_at(s.command, t).vx_mps) for t in times) / n
+        commanded = [_command_at(s.command, t).vx_mps for t in times]
+        mean_mps = sum(abs(v) for v in commanded) / n
+        if s.command[-1].vx_mps == 0.0 and any(seg.vx_mps for seg in s.command):
+            # a stop (min_progress_m fails a robot standing still): it fails a robot that does
+            # not stop, going on at the fastest commanded speed
+            top_mps = max(abs(seg.vx_mps) for seg in s.command)
+            mean_mps = sum(abs(top_mps - abs(v)) for v in commanded) / n
         assert c.max_speed_error_mps <= 0.5 * mean_mps
 
 
@@ -159,7 +165,9 @@ def test_run_push_is_run_flat_with_the_papers_pushes():
 def test_stairs_walk_run_is_section_7_3():
     s = scenario("stairs_walk_run")
     assert [(c.t_s, c.vx_mps) for c in s.command] == [(0.0, 0.3), (16.0, 1.15)]
-    assert s.planner == {"alpha": 0.4, "T_bar_s": 0.9, "L_bar_m": 0.3, "L_max_m": 0.35}
+    # the paper's step command: no acceleration limit on it (max_command_accel_mps2 0)
+    assert s.planner == {"alpha": 0.4, "T_bar_s": 0.9, "L_bar_m": 0.3, "L_max_m": 0.35,
+                         "max_command_accel_mps2": 0.0}
     assert 25.0 <= s.duration_s <= 35.0
     heights = sorted({p.z_m for p in s.terrain.patches})
     assert len(s.terrain.patches) >= 4 and len(heights) >= 3 and heights[0] == 0.0
@@ -187,7 +195,8 @@ def test_run_ramps_is_section_9_1(stem, slope_deg):
     s = scenario(stem)
     assert sorted(r.slope_deg for r in s.terrain.ramps) == [-slope_deg, slope_deg]
     assert [c.vx_mps for c in s.command] == [0.35, 1.1, 0.35]
-    assert s.planner == {"alpha": 0.4, "T_bar_s": 0.7, "L_bar_m": 0.3, "L_max_m": 0.35}
+    assert s.planner == {"alpha": 0.4, "T_bar_s": 0.7, "L_bar_m": 0.3, "L_max_m": 0.35,
+                         "max_command_accel_mps2": 0.0}
     # the ramps join the patches around them without a step: ground continuous along x
     surfaces = sorted([(p.x_m, p.z_m, p.z_m) for p in s.terrain.patches]
                       + [(r.x_m, r.z_m, r.height_at_m(r.x_m[1])) for r in s.terrain.ramps])
