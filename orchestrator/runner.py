@@ -45,7 +45,7 @@ class RunResult:
 @contextlib.contextmanager
 def _stop_requests():
     """SIGINT/SIGTERM during the loop only set a flag, checked once per tick, so that a stop
-    never lands inside an FMU call (pythonfmu would turn it into fmi2Fatal) and the run ends
+    never lands inside an FMU call and the run ends
     as "interrupted" with its log and summary."""
     requested: list[int] = []
     if threading.current_thread() is not threading.main_thread():

@@ -1,4 +1,4 @@
-"""Pure parts of the FMUs: plan and terrain codecs, variable tables, modelDescription repair, bundling."""
+"""Pure parts of the FMUs: plan and terrain codecs, variable tables, the modelDescription."""
 from __future__ import annotations
 
 import math
@@ -10,8 +10,7 @@ import pytest
 from ismpc.fmus.common.errors import ConfigError, PlanError
 from ismpc.fmus.common.plan import Footstep, Plan, Region
 from ismpc.fmus.common.terrain import Overhang, Patch, Ramp, Terrain
-from ismpc.fmus.fmi.bundle import rewrite_imports
-from ismpc.fmus.fmi.model_description import fix_model_description
+from ismpc.fmus.fmi.model_description import native_model_description
 from ismpc.fmus.fmi.plan_codec import N_PLAN, decode_plan, encode_plan, plan_variables
 from ismpc.fmus.fmi.terrain_codec import footsteps_from_text, terrain_from_text, terrain_to_text
 from ismpc.fmus.fmi.variables import FmiVar
@@ -102,19 +101,6 @@ def test_variable_declarations_reject_what_fmi_or_the_readme_cannot_use():
     assert FmiVar("p", "String", "parameter", "p", start="a").fmi_variability == "fixed"
 
 
-_PYTHONFMU_XML = b"""<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g">
-  <CoSimulation modelIdentifier="M"/>
-  <LogCategories><Category name="logAll"/></LogCategories>
-  <ModelVariables>
-    <ScalarVariable name="p" valueReference="0" causality="parameter" variability="fixed"><String start="a"/></ScalarVariable>
-    <ScalarVariable name="u_m" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
-    <ScalarVariable name="y_ms" valueReference="2" causality="output"><Real/></ScalarVariable>
-    <ScalarVariable name="n" valueReference="3" causality="output"><Integer/></ScalarVariable>
-    <ScalarVariable name="flag" valueReference="4" causality="output"><Boolean/></ScalarVariable>
-  </ModelVariables>
-  <ModelStructure><Outputs><Unknown index="3"/><Unknown index="4"/><Unknown index="5"/></Outputs></ModelStructure>
-</fmiModelDescription>"""
 _TABLE = (FmiVar("p", "String", "parameter", "a parameter", start="a"),
           FmiVar("u_m", "Real", "input", "an input", unit="m", start=0.0),
           FmiVar("y_ms", "Real", "output", "a time", unit="ms"),
@@ -122,38 +108,27 @@ _TABLE = (FmiVar("p", "String", "parameter", "a parameter", start="a"),
           FmiVar("flag", "Boolean", "output", "a flag"))
 
 
-def test_model_description_repair():
-    root = fromstring(fix_model_description(_PYTHONFMU_XML, _TABLE))
+def test_model_description_declares_units_variabilities_and_structure():
+    root = fromstring(native_model_description("M", "m", "{g}", "a model", _TABLE, variable_step=False))
     sv = {s.get("name"): s for s in root.iter("ScalarVariable")}
+    assert [s.get("valueReference") for s in sv.values()] == ["0", "1", "2", "3", "4"]
     assert sv["n"].get("variability") == "discrete" and sv["flag"].get("variability") == "discrete"
+    assert sv["p"].get("variability") == "fixed" and sv["p"].find("String").get("start") == "a"
     assert sv["u_m"].find("Real").get("unit") == "m" and sv["y_ms"].find("Real").get("unit") == "ms"
+    assert sv["y_ms"].find("Real").get("start") is None and sv["y_ms"].get("initial") == "calculated"
     assert all(s.get("description") for s in sv.values())
     units = {u.get("name"): u.find("BaseUnit").attrib for u in root.find("UnitDefinitions")}
     assert units == {"m": {"m": "1"}, "ms": {"s": "1", "factor": "0.001"}}
     structure = root.find("ModelStructure")
     assert [u.get("index") for u in structure.find("Outputs")] == ["3", "4", "5"]
     assert [u.get("index") for u in structure.find("InitialUnknowns")] == ["3", "4", "5"]
-    # schema order: CoSimulation, UnitDefinitions, LogCategories, ModelVariables, ModelStructure
-    assert [c.tag for c in root] == ["CoSimulation", "UnitDefinitions", "LogCategories",
+    # the schema's order of the elements
+    assert [c.tag for c in root] == ["CoSimulation", "UnitDefinitions", "LogCategories", "DefaultExperiment",
                                      "ModelVariables", "ModelStructure"]
-    with pytest.raises(ConfigError, match=r"not in the modelDescription \['extra'\]"):
-        fix_model_description(_PYTHONFMU_XML, _TABLE + (FmiVar("extra", "Integer", "output", "x"),))
+    assert root.find("CoSimulation").get("canHandleVariableCommunicationStepSize") == "false"
     with pytest.raises(ConfigError, match="unit 'furlong' has no definition"):
-        fix_model_description(_PYTHONFMU_XML, _TABLE[:2] + (
-            FmiVar("y_ms", "Real", "output", "a time", unit="furlong"),) + _TABLE[3:])
-
-
-def test_import_rewriting_redirects_only_absolute_ismpc_imports():
-    src = ("from ismpc.fmus.common.plan import Plan\nimport ismpc.fmus.mpc as mpc\n"
-           "from .timeline import sample_plan\nimport ismpcx\n    from ismpc.robots import load_robot\n"
-           "text = 'from ismpc.x import y'\n")
-    out = rewrite_imports(src, "ismpc_mpc_0123456789", "x.py")
-    assert out.splitlines() == [
-        "from ismpc_mpc_0123456789.fmus.common.plan import Plan", "import ismpc_mpc_0123456789.fmus.mpc as mpc",
-        "from .timeline import sample_plan", "import ismpcx",
-        "    from ismpc_mpc_0123456789.robots import load_robot", "text = 'from ismpc.x import y'"]
-    with pytest.raises(ConfigError, match="bare 'import ismpc"):
-        rewrite_imports("import ismpc.fmus.mpc\n", "p", "x.py")
+        native_model_description("M", "m", "{g}", "a model", _TABLE[:2] + (
+            FmiVar("y_ms", "Real", "output", "a time", unit="furlong"),) + _TABLE[3:], variable_step=True)
 
 
 def test_mpc_output_mapping_keeps_plan_values_where_nothing_is_adapted():

@@ -1,10 +1,8 @@
 """mpc.fmu (native) outside this process's ismpc: a Python host without ismpc, and the C host
-tests/native/fmi2_host.c with no Python environment at all; kinematics.fmu (pythonfmu) beside it
-in one interpreter."""
+tests/native/fmi2_host.c with no Python environment at all."""
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 
@@ -73,51 +71,12 @@ def test_a_python_host_without_ismpc_runs_the_fmu(fmu_dir, expected):
     assert modules == []
 
 
-_TWO_EXTRACTIONS = r"""
-import json, os, shutil, sys
-sys.path.insert(0, sys.argv[3])
-from test_fmu_support import run_fmpy
-import fmpy
-
-fmu_dir, values = sys.argv[1], json.loads(sys.argv[2])
-out = []
-for n in range(2):                 # FMPy unpacks each simulation into a new temporary folder
-    out.append(run_fmpy(f"{fmu_dir}/mpc.fmu", values, ["com_ref_x_m", "com_ref_y_m", "com_ref_z_m"],
-                        5, 0.01).tolist())
-    plan = {k: v for k, v in values.items() if k.startswith("plan")}
-    out.append(run_fmpy(f"{fmu_dir}/kinematics.fmu", {**plan, "com_ref_z_m": 0.7},
-                        ["q[3]", "com_error_m"], 2, 0.01).tolist())
-    folders = {m.__path__[0] for name, m in sys.modules.items()
-               if name.startswith(("ismpc_mpc_", "ismpc_kinematics_")) and hasattr(m, "__path__")}
-    for folder in folders:         # delete the unpacked FMU the cached modules came from
-        shutil.rmtree(folder.split("/resources/")[0], ignore_errors=True)
-print(json.dumps(out), flush=True)
-# every instance is freed: leave without finalising the interpreter the FMUs ran in (native
-# extensions may crash in their exit handlers then, see ismpc.fmus.fmi.build)
-os._exit(0)
-"""
-
-
-def test_the_fmus_still_run_when_the_folder_their_modules_came_from_is_gone(fmu_dir):
-    """One interpreter caches the bundled modules of the first unpacked copy of an FMU; a later
-    copy must not need the first one's files (robot.yaml, URDF, lazily imported modules)."""
-    tests = os.path.dirname(__file__)
-    proc = subprocess.run([sys.executable, "-c", _TWO_EXTRACTIONS, str(fmu_dir), json.dumps(_inputs()),
-                           tests], capture_output=True, text=True, timeout=180)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    mpc_a, kin_a, mpc_b, kin_b = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert np.max(np.abs(np.array(mpc_a) - mpc_b)) <= 1e-9     # ProxQP repeats to ~1e-16, not bit
-    assert np.max(np.abs(np.array(kin_a) - kin_b)) <= 1e-9     # for bit, from run to run
-    assert np.all(np.isfinite(mpc_b)) and kin_b[-1][1] < 1e-3
-
-
 @needs_cc
 def test_a_c_host_runs_the_fmu_with_no_python_environment(host, fmu_dir, expected, tmp_path):
     """The C host tests/native/fmi2_host.c runs mpc.fmu alone, its environment holding no Python
     at all: the CoM after each step equals the Python core's to 1e-9, and the host frees the
     instance and unloads the binary without an error."""
     mpc = unpack_fmu(fmu_dir / "mpc.fmu", tmp_path / "mpc")
-    assert not mpc.is_pythonfmu
     spec = host_spec([mpc], 0.0, STEPS * 0.01, 0.01, set={f"mpc.{k}": x for k, x in _inputs().items()},
                      output=[f"mpc.{n}" for n in COM])
     env = {"PATH": "/usr/bin:/bin"}      # no Python environment: the native FMU needs none

@@ -1,6 +1,6 @@
 """The plain-C FMI 2.0 co-simulation host tests/native/fmi2_host.c: it builds warning-free, runs
-planner.fmu as FMPy does, the chain planner -> mpc and estimator.fmu with no Python, and reports
-a missing binary or symbol with exit status 4. Its helpers (compile_host, unpack_fmu, host_spec,
+planner.fmu as FMPy does, the chains planner -> mpc (-> kinematics), kinematics.fmu and
+estimator.fmu with no Python, and reports a missing binary or symbol with exit status 4. Its helpers (compile_host, unpack_fmu, host_spec,
 run_host, check_run, ...) are in tests/native/host.py, the compiled host is the fixture `host` of
 tests/conftest.py. They make a chained run a few lines (FMU names are plain words; a variable is
 named "FMU.VARIABLE", split at the first dot):
@@ -54,7 +54,6 @@ def test_the_host_runs_the_planner_fmu_as_fmpy_does(host, planner_fmu, tmp_path)
     from fmpy import simulate_fmu
 
     planner = unpack_fmu(planner_fmu, tmp_path / "planner")
-    assert not planner.is_pythonfmu      # native: the host runs it with no Python environment
     assert "LD_PRELOAD" not in host_env([planner]) and "PYTHONHOME" not in host_env([planner])
     names = OUTPUTS + [n for n in STARTS if n not in OUTPUTS]
     spec = host_spec([planner], 0.0, 2.0, 0.01, set={"planner.vx_mps": 0.3},
@@ -236,7 +235,6 @@ def test_the_host_chains_the_native_planner_and_mpc_with_no_python(host, planner
 
     planner = unpack_fmu(planner_fmu, tmp_path / "planner")
     mpc = unpack_fmu(mpc_fmu, tmp_path / "mpc")
-    assert not planner.is_pythonfmu and not mpc.is_pythonfmu
     plan_names = [v.name for v in read_model_description(str(planner_fmu)).modelVariables
                   if v.name == "plan_count" or v.name.startswith("plan[")]
     spec = host_spec([planner, mpc], 0.0, 3.0, 0.01, set={"planner.vx_mps": 0.3},
@@ -317,7 +315,6 @@ def test_the_host_runs_the_native_estimator_fmu_with_no_python(host, estimator_f
     want = output_values(python.reset(readings, (0.1, -0.2, 0.25)))
 
     fmu = unpack_fmu(estimator_fmu, tmp_path / "estimator")
-    assert not fmu.is_pythonfmu
     values = {"robot": "op3", "start_base_x_m": 0.1, "start_base_y_m": -0.2, "start_base_z_m": 0.25,
               **readings_values(readings)}
     spec_text = host_spec([fmu], 0.0, 0.5, 0.01, set={f"estimator.{k}": v for k, v in values.items()},
@@ -329,3 +326,84 @@ def test_the_host_runs_the_native_estimator_fmu_with_no_python(host, estimator_f
     for name in ESTIMATE_OUT:
         np.testing.assert_allclose(out[f"estimator.{name}"], float(want[name]), rtol=0, atol=1e-12, err_msg=name)
     assert want["left_contact"] and want["right_placed_base"] and abs(want["zmp_x_m"] - 0.1) < 0.05   # under the base
+
+
+@pytest.fixture(scope="module")
+def kinematics_fmu(tmp_path_factory) -> Path:
+    """The project's kinematics.fmu (zipped, native)."""
+    from ismpc.fmus.fmi.build import build_fmu
+
+    return build_fmu("kinematics", tmp_path_factory.mktemp("kinematics_fmu"))
+
+
+KIN_OUT = ["q[0]", "q[3]", "q[9]", "qd[3]", "left_sole_x_m", "right_sole_z_m", "left_on_ground", "right_on_ground",
+           "com_error_m", "foot_error_m", "ik_iterations", "joint_count"]
+
+
+def test_the_host_chains_planner_mpc_and_kinematics_with_no_python(host, planner_fmu, mpc_fmu, kinematics_fmu,
+                                                                  tmp_path):
+    """planner.fmu -> mpc.fmu -> kinematics.fmu in the C host with no Python in its environment,
+    wired as the orchestrator wires them (ismpc.orchestrator.cosim.wiring.chain_wiring): 3 s of
+    walking at 0.3 m/s on the MPC's own model. Every row equals the same chain stepped through
+    FMPy to 1e-12, and the joint targets realise a walk: the IK tracks the MPC's CoM within
+    1 mm and the soles within 1 mm, each foot leaves the ground in turn and lands ahead."""
+    from fmpy import read_model_description
+
+    from ismpc.fmus.fmi.joints import JOINT_NAMES
+    from ismpc.orchestrator.cosim.wiring import KINEMATICS_FROM_MPC
+    from test_fmu_support import FmpySlave
+
+    fmus = [unpack_fmu(f, tmp_path / f.stem) for f in (planner_fmu, mpc_fmu, kinematics_fmu)]
+    plan_names = [v.name for v in read_model_description(str(planner_fmu)).modelVariables
+                  if v.name == "plan_count" or v.name.startswith("plan[")]
+    connect = ([(f"planner.{n}", f"mpc.{n}") for n in plan_names]
+               + [(f"planner.{n}", f"kinematics.{n}") for n in plan_names]
+               + [(f"mpc.{n}", f"kinematics.{n}") for n in KINEMATICS_FROM_MPC])
+    spec = host_spec(fmus, 0.0, 3.0, 0.01, set={"planner.vx_mps": 0.3}, connect=connect,
+                     output=[f"kinematics.{n}" for n in KIN_OUT])
+    done = run_host(host, spec, tmp_path, env={"PATH": "/usr/bin:/bin"})
+    assert done.returncode == 0, done.stderr[-3000:]
+    out = parse_host_csv(done.stdout)
+
+    p, m, k = FmpySlave(planner_fmu, values={"vx_mps": 0.3}), FmpySlave(mpc_fmu), FmpySlave(kinematics_fmu)
+    for s in (p, m, k):
+        s.initialise()
+    rows = [k.get(KIN_OUT)]
+    for step in range(300):
+        t = step * 0.01
+        p.step(t, 0.01)
+        plan = dict(zip(plan_names, p.get(plan_names)))
+        m.set(plan)
+        m.step(t, 0.01)
+        k.set({**plan, **dict(zip(KINEMATICS_FROM_MPC, m.get(list(KINEMATICS_FROM_MPC))))})
+        k.step(t, 0.01)
+        rows.append(k.get(KIN_OUT))
+    for s in (p, m, k):
+        s.close()
+    ref = np.array(rows, dtype=float)
+    assert len(out["time"]) == len(ref) == 301
+    for j, n in enumerate(KIN_OUT):
+        np.testing.assert_allclose(out[f"kinematics.{n}"], ref[:, j], rtol=0, atol=1e-12, err_msg=n)
+
+    assert np.all(out["kinematics.joint_count"] == len(JOINT_NAMES["hrp4"]))
+    assert np.max(out["kinematics.com_error_m"]) < 1e-3 and np.max(out["kinematics.foot_error_m"]) < 1e-3
+    left, right = out["kinematics.left_on_ground"] > 0.5, out["kinematics.right_on_ground"] > 0.5
+    assert not np.all(left) and not np.all(right) and np.all(left | right)    # walking: one foot at a time
+    x = out["kinematics.left_sole_x_m"]
+    assert x[-1] - x[0] > 0.4                                                  # the left foot walked ahead
+
+
+def test_the_kinematics_fmu_holds_its_standing_posture_on_its_start_values(host, kinematics_fmu, tmp_path):
+    """kinematics.fmu alone on its start values (no plan connected) in the C host: 1 s of the
+    same joint targets, those of its initialisation, the IK converged on the standing feet."""
+    fmu = unpack_fmu(kinematics_fmu, tmp_path / "kinematics")
+    spec = host_spec([fmu], 0.0, 1.0, 0.01, output=[f"kinematics.{n}" for n in KIN_OUT])
+    done = run_host(host, spec, tmp_path, env={"PATH": "/usr/bin:/bin"})
+    assert done.returncode == 0, done.stderr[-3000:]
+    out = parse_host_csv(done.stdout)
+    assert len(out["time"]) == 101
+    for n in KIN_OUT:
+        assert np.all(out[f"kinematics.{n}"] == out[f"kinematics.{n}"][0]), n
+    assert out["kinematics.com_error_m"][0] < 1e-6 and out["kinematics.foot_error_m"][0] < 1e-6
+    assert out["kinematics.left_on_ground"][0] == 1 and out["kinematics.right_on_ground"][0] == 1
+    assert np.all(out["kinematics.qd[3]"] == 0.0)

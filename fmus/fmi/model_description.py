@@ -1,19 +1,12 @@
-"""Complete the modelDescription.xml that pythonfmu generates, so that the FMU is valid FMI 2.0.
-
-pythonfmu 0.7 writes no ModelStructure/InitialUnknowns, declares Integer and
-Boolean variables without a variability (that is, continuous: illegal for
-them) and has no way to give a Real its unit. fix_model_description() takes the
-adapter's own variable table (ismpc.fmus.fmi.variables.FmiVar) as the truth for
-description, variability and unit, declares the units used, and rebuilds the
-ModelStructure (Outputs, InitialUnknowns) as FMI 2.0 section 2.2.8 requires.
+"""The modelDescription.xml of the native FMUs, written from their Python variable tables
+(ismpc.fmus.fmi.variables.FmiVar): descriptions, variabilities and units, the units declared,
+and the ModelStructure (Outputs, InitialUnknowns) as FMI 2.0 section 2.2.8 requires.
 """
 from __future__ import annotations
 
-import zipfile
-from pathlib import Path
 from typing import Iterable
 from xml.dom.minidom import parseString
-from xml.etree.ElementTree import Element, SubElement, fromstring, tostring
+from xml.etree.ElementTree import Element, SubElement, tostring
 
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.fmi.variables import FmiVar
@@ -34,11 +27,6 @@ UNITS: dict[str, tuple[dict[str, int], float]] = {
     "rad": ({"rad": 1}, 1.0),
     "rad/s": ({"rad": 1, "s": -1}, 1.0),
 }
-_CHILD_ORDER = ("ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
-                "LogCategories", "DefaultExperiment", "VendorAnnotations", "ModelVariables",
-                "ModelStructure")
-_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
-
 
 def _unit_definitions(units: Iterable[str]) -> Element:
     node = Element("UnitDefinitions")
@@ -72,60 +60,6 @@ def _model_structure(variables: list[Element]) -> Element:
         if not len(child):
             node.remove(child)
     return node
-
-
-def _strip_whitespace(node: Element) -> None:
-    node.text = None if node.text is None or not node.text.strip() else node.text
-    node.tail = None
-    for c in node:
-        _strip_whitespace(c)
-
-
-def fix_model_description(xml: bytes, variables: Iterable[FmiVar]) -> bytes:
-    """The model description with units, descriptions, variabilities and ModelStructure completed."""
-    spec = {v.name: v for v in variables}
-    root = fromstring(xml)
-    _strip_whitespace(root)
-    mv = root.find("ModelVariables")
-    scalars = list(mv.findall("ScalarVariable"))
-    names = [sv.get("name") for sv in scalars]
-    missing = sorted(set(names) - set(spec))
-    extra = sorted(set(spec) - set(names))
-    if missing or extra:
-        raise ConfigError(f"modelDescription and variable table differ: not in the table {missing}, "
-                          f"not in the modelDescription {extra}")
-    for sv in scalars:
-        v = spec[sv.get("name")]
-        type_node = next(c for c in sv if c.tag in _TYPES)
-        if type_node.tag != v.type:
-            raise ConfigError(f"variable {v.name}: modelDescription type {type_node.tag}, table {v.type}")
-        sv.set("description", v.description)
-        sv.set("variability", v.fmi_variability)
-        if v.type == "Real":
-            type_node.set("unit", v.unit)
-    for old in root.findall("UnitDefinitions") + root.findall("ModelStructure"):
-        root.remove(old)
-    root.append(_unit_definitions(v.unit for v in spec.values() if v.type == "Real"))
-    root.append(_model_structure(scalars))
-    children = sorted(root, key=lambda c: _CHILD_ORDER.index(c.tag))
-    for c in list(root):
-        root.remove(c)
-    root.extend(children)
-    return parseString(tostring(root, "UTF-8")).toprettyxml(indent="  ", encoding="UTF-8")
-
-
-def fix_fmu(fmu_path: Path, variables: Iterable[FmiVar]) -> None:
-    """Rewrite fmu_path in place with the completed modelDescription.xml."""
-    fmu_path = Path(fmu_path)
-    with zipfile.ZipFile(fmu_path) as zf:
-        entries = [(info, zf.read(info)) for info in zf.infolist()]
-    tmp = fmu_path.with_suffix(".fmu.tmp")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
-        for info, data in entries:
-            if info.filename == "modelDescription.xml":
-                data = fix_model_description(data, variables)
-            zf.writestr(info.filename, data)
-    tmp.replace(fmu_path)
 
 
 def native_model_description(model_name: str, identifier: str, guid: str, description: str,

@@ -31,12 +31,14 @@ from ismpc.fmus.fmi.model_description import native_model_description
 from ismpc.fmus.fmi.variables import FmiVar
 
 NATIVE_DIR = Path(__file__).resolve().parents[1] / "native"
-NATIVE_KINDS = ("planner", "mpc", "estimator")
+NATIVE_KINDS = ("planner", "mpc", "kinematics", "estimator")
 _DESCRIPTIONS = {
     "planner": ("Footstep planner: step timing from the velocity command, walk/run, ground "
                 "patches, CoM height under overhangs; outputs the plan window plan[i]"),
     "mpc": ("Intrinsically Stable MPC for walking and running (two-stage VH-IP: QP-z on the "
             "vertical force, QP-xy on ZMP and footsteps); one tick per step"),
+    "kinematics": ("Kinematic controller: swing feet toward the adapted footsteps, whole-body IK "
+                   "on CoM, soles and torso; outputs joint position targets q[i]"),
     "estimator": ("State estimator: joint encoders, waist IMU and ankle force/torque sensors in; "
                   "CoM position and velocity, ZMP, base pose and the feet on the ground out"),
 }
@@ -169,6 +171,8 @@ def _resources(kind: str) -> dict[str, bytes]:
         return {"planner_defaults.json": json.dumps(planner_defaults(), indent=1).encode()}
     if kind == "mpc":
         return {"mpc_defaults.json": json.dumps(mpc_defaults(), indent=1).encode()}
+    if kind == "kinematics":
+        return {"kinematics_robots.json": json.dumps(kinematics_robots()).encode()}
     if kind == "estimator":
         return {"estimator_robots.json": json.dumps(estimator_robots()).encode()}
     return {}
@@ -187,32 +191,70 @@ def mpc_defaults() -> dict[str, dict]:
     return out
 
 
+def _flat(a) -> list[float]:
+    return [float(x) for x in np.asarray(a, dtype=float).ravel()]   # row-major
+
+
+def _model_json(model) -> dict:
+    """The kinematic tree of a Pinocchio model (free-flyer root) as ismpc.fmus.estimator.model_data
+    describes it: "joints" and "frames" lists, matrices row-major."""
+    from ismpc.fmus.estimator.model_data import model_description
+
+    joints, frames = model_description(model)
+    return {"joints": [{"name": n, "kind": k, "parent": p, "axis": _flat(axis), "rotation": _flat(rot),
+                        "translation_m": _flat(pos), "mass_kg": mass, "com_m": _flat(com),
+                        "inertia_kgm2": _flat(inertia)}
+                       for n, k, p, axis, rot, pos, mass, com, inertia in joints],
+            "frames": [{"name": n, "kind": k, "parent_joint": j, "parent_frame": f, "rotation": _flat(rot),
+                        "translation_m": _flat(pos)} for n, k, j, f, rot, pos in frames]}
+
+
 def estimator_robots() -> dict[str, dict]:
     """resources/estimator_robots.json: every robot's kinematic tree (the Pinocchio model of its
-    URDF with a free-flyer root, as ismpc.fmus.estimator.model_data describes it; matrices
-    row-major), its sole frames, its joints (the q_meas[i] order) and its foot size."""
+    URDF with a free-flyer root), its sole frames, its joints (the q_meas[i] order) and its foot
+    size."""
     import pinocchio as pin
 
-    from ismpc.fmus.estimator.model_data import model_description
     from ismpc.robots import load_robot
     from ismpc.robots.spec import ROBOT_NAMES
-
-    def flat(a) -> list[float]:
-        return [float(x) for x in np.asarray(a, dtype=float).ravel()]   # row-major
 
     out = {}
     for name in ROBOT_NAMES:
         spec = load_robot(name)
-        joints, frames = model_description(pin.buildModelFromUrdf(str(spec.urdf_path), pin.JointModelFreeFlyer()))
         out[name] = {
-            "joints": [{"name": n, "kind": k, "parent": p, "axis": flat(axis), "rotation": flat(rot),
-                        "translation_m": flat(pos), "mass_kg": mass, "com_m": flat(com), "inertia_kgm2": flat(inertia)}
-                       for n, k, p, axis, rot, pos, mass, com, inertia in joints],
-            "frames": [{"name": n, "kind": k, "parent_joint": j, "parent_frame": f, "rotation": flat(rot),
-                        "translation_m": flat(pos)} for n, k, j, f, rot, pos in frames],
+            **_model_json(pin.buildModelFromUrdf(str(spec.urdf_path), pin.JointModelFreeFlyer())),
             "left_sole_frame": spec.left_sole_frame, "right_sole_frame": spec.right_sole_frame,
             "joint_names": list(spec.joint_names), "foot_length_m": float(spec.foot_length_m),
             "foot_width_m": float(spec.foot_width_m)}
+    return out
+
+
+def kinematics_robots() -> dict[str, dict]:
+    """resources/kinematics_robots.json: every robot's kinematic controller as the Python one of
+    the kinematics FMU's defaults builds it (KinematicController.from_robot with no terrain): its
+    kinematic tree, the IK's joint limits (its joint order), the initial posture, the sole and
+    torso frames, the joints of q[i] (the URDF order), the foot size (the riser clearance and
+    toe-off when a terrain is given) and every other setting as kinematics/params.hpp names it."""
+    from ismpc.fmus.fmi.kinematics_io import PARAMETERS
+    from ismpc.fmus.kinematics.controller import KinematicController
+    from ismpc.fmus.kinematics.native_core import native_params
+    from ismpc.robots import load_robot
+    from ismpc.robots.spec import ROBOT_NAMES
+
+    defaults = {v.name: v.initial_value for v in PARAMETERS}
+    out = {}
+    for name in ROBOT_NAMES:
+        spec = load_robot(name)
+        ctrl = KinematicController.from_robot(spec, float(defaults["swing_height_m"]),
+                                              iterations_per_tick=int(defaults["iterations_per_tick"]))
+        ik = ctrl.ik
+        out[name] = {
+            **_model_json(ik.model), "lower_rad": _flat(ik.lower_rad), "upper_rad": _flat(ik.upper_rad),
+            "initial_posture_rad": {j: float(x) for j, x in spec.initial_posture_rad.items()},
+            "left_sole_frame": spec.left_sole_frame, "right_sole_frame": spec.right_sole_frame,
+            "torso_frame": spec.torso_link, "joint_names": list(spec.joint_names),
+            "foot_length_m": float(spec.foot_length_m), "foot_width_m": float(spec.foot_width_m),
+            "params": native_params(ctrl)}
     return out
 
 

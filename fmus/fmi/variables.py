@@ -1,15 +1,13 @@
-"""FMI variable declarations shared by the FMU adapters, the build and the README table.
+"""FMI variable declarations shared by the FMU build, the orchestrator and the README table.
 
-An adapter declares its interface once, as a tuple of FmiVar, and keeps every
-value in one dict keyed by variable name. register_variables() hands that table
-to pythonfmu (explicit getters and setters, so that structured names such as
-plan[3].x_m need no Python attribute of that name). The build reads the same
-table to add units and descriptions to the generated modelDescription.xml.
+Each FMU's interface is declared once, as a tuple of FmiVar (ismpc.fmus.fmi.*_io): the native
+binary compiles in the same table (the build checks that the two agree), the build writes the
+modelDescription.xml's units and descriptions from it, and the orchestrator wires by its names.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Iterable, MutableMapping
+from typing import Any, Iterable
 
 from ismpc.fmus.common.errors import ConfigError
 
@@ -80,34 +78,3 @@ def initial_values(variables: Iterable[FmiVar]) -> dict[str, Any]:
 def units_by_name(variables: Iterable[FmiVar]) -> dict[str, str]:
     """name -> unit of every Real variable."""
     return {v.name: v.unit for v in variables if v.type == "Real"}
-
-
-def register_variables(slave, variables: Iterable[FmiVar], store: MutableMapping[str, Any]) -> None:
-    """Register every variable with a pythonfmu Fmi2Slave; values live in store[name].
-
-    Setting an output (FMI forbids it) logs a warning and changes nothing: no
-    exception may reach pythonfmu. Value references follow the order of the
-    table, so the table order is the modelDescription order.
-    """
-    from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
-    from pythonfmu.enums import Fmi2Status
-
-    classes = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
-    casts = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
-    for v in variables:
-        cast = casts[v.type]
-
-        def getter(name=v.name):
-            return store[name]
-
-        def setter(value, name=v.name, cast=cast):
-            store[name] = cast(value)
-
-        def refuse(value, name=v.name):
-            slave.log(f"{name} is an output: setting it to {value!r} is ignored", Fmi2Status.warning)
-
-        var = classes[v.type](
-            v.name, causality=Fmi2Causality[v.causality],
-            variability=Fmi2Variability[v.fmi_variability], description=v.description,
-            getter=getter, setter=refuse if v.causality == "output" else setter)
-        slave.register_variable(var, nested=False)

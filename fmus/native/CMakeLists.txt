@@ -124,8 +124,10 @@ if(FMI2_INCLUDE_DIR)
   ismpc_fmu(planner fmi/planner_fmu.cpp)
   ismpc_fmu(mpc fmi/mpc_fmu.cpp)
   target_link_libraries(mpc PRIVATE ismpc_mpc_core)
-  ismpc_fmu(estimator fmi/estimator_fmu.cpp)
+  ismpc_fmu(estimator fmi/estimator_fmu.cpp src/fmi/robot_json.cpp)
   target_link_libraries(estimator PRIVATE ismpc_estimator_core)
+  ismpc_fmu(kinematics fmi/kinematics_fmu.cpp src/fmi/robot_json.cpp)
+  target_link_libraries(kinematics PRIVATE ismpc_kinematics_core)
 endif()
 
 # the Python extension module ismpc._native: only when pip (scikit-build-core) builds the package

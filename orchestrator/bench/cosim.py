@@ -7,7 +7,7 @@ and becomes the point mass's state. In-process, the time is that of
 IsMpc.step. Through the FMU, it is what a master pays per communication step:
 setting every input (the CoM and the whole plan window, as a master sets every
 connected input), fmi2DoStep, and getting every output. The FMU reports its
-own tick time too (output tick_ms), so the FMI and pythonfmu overhead shows.
+own tick time too (output tick_ms), so the FMI overhead shows.
 """
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ import sys
 from importlib import metadata
 
 _PACKAGES = ("numpy", "scipy", "numba", "proxsuite", "qpsolvers", "daqp", "quadprog", "clarabel", "fmpy",
-             "pythonfmu", "threadpoolctl")
+             "threadpoolctl")
 
 
 def cpu_model() -> str:

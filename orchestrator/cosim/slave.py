@@ -141,7 +141,7 @@ class FmuInstance:
 
     def exit_initialization(self) -> None:
         self.call("fmi2ExitInitializationMode", self.slave.exitInitializationMode)
-        # pythonfmu lets the exit return fmi2OK after logging a parameter error: catch it here
+        # an FMU that logs a parameter error but returns fmi2OK from the exit: caught here too
         errors = [m for m in self.messages if m.startswith(("[fmi2Error]", "[fmi2Fatal]"))]
         if errors:
             raise CosimError(f"{self.name}.fmu: fmi2ExitInitializationMode at t = {self.t_s:.6f} s "
@@ -165,8 +165,8 @@ class FmuInstance:
         self.call("fmi2DoStep", self.slave.fmi2DoStep, self._component, t_s, h_s, 1)
 
     def close(self) -> None:
-        """Terminate and free the instance (the shared library stays loaded: pythonfmu finalises
-        its interpreter when it unloads)."""
+        """Terminate and free the instance (the shared library stays loaded for the process's
+        other instances)."""
         if self._closed:
             return
         self._closed = True

@@ -7,7 +7,7 @@ With kinematics, each step also computes the joint targets: kinematics.fmu
 through FmuChain.joint_targets, or KinematicController.step in-process. The
 rows give the MPC core's own tick time (MpcOutput.tick_ms, for the FMU its
 tick_ms output) and the rest of the step outside it: the planner and, for the
-FMUs, FMI, pythonfmu and the host-side wiring.
+FMUs, the FMI calls and the host-side wiring.
 """
 from __future__ import annotations
 

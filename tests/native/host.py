@@ -18,8 +18,6 @@ import io
 import os
 import shutil
 import subprocess
-import sys
-import sysconfig
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,9 +76,6 @@ class Unpacked:
             raise KeyError(f"{self.fmu.name} has no variable {variable!r}") from None
         return _TYPE_LETTER[v.type], v.valueReference
 
-    @property
-    def is_pythonfmu(self) -> bool:
-        return (self.dir / "resources" / "pythonfmu").is_dir()
 
 
 def unpack_fmu(fmu: Path, dest: Path, name: str | None = None) -> Unpacked:
@@ -145,18 +140,9 @@ def host_spec(fmus: list[Unpacked], start: float, stop: float, step: float, *,
 
 
 def host_env(fmus: Iterable[Unpacked]) -> dict[str, str]:
-    """The environment for the host: as this process's, plus what a pythonfmu FMU needs of a
-    non-Python host (a shared libpython preloaded, PYTHONHOME, PYTHONPATH; see
-    ismpc.fmus.fmi.build.host_requirements_markdown) if any of fmus is one; a native FMU
-    runs with none of the three."""
-    env = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
-    if any(f.is_pythonfmu for f in fmus):
-        libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
-        if ".so" not in libpython.name or not libpython.is_file():
-            pytest.skip(f"a pythonfmu FMU needs a shared libpython; this Python has {libpython}")
-        env.update(LD_PRELOAD=str(libpython), PYTHONHOME=sys.base_prefix,
-                   PYTHONPATH=sysconfig.get_paths()["purelib"])
-    return env
+    """The environment for the host: this process's without LD_PRELOAD, PYTHONHOME and
+    PYTHONPATH (the native FMUs need no Python)."""
+    return {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
 
 
 def run_host(host: Path, spec: str, work_dir: Path, env: Mapping[str, str] | None = None,

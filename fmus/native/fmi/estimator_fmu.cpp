@@ -17,6 +17,7 @@
 
 #include "ismpc/estimator/estimator.hpp"
 #include "ismpc/fmi/json.hpp"
+#include "ismpc/fmi/robot_json.hpp"
 #include "ismpc/fmi/slave.hpp"
 #include "ismpc/fmi/terrain_text.hpp"
 
@@ -78,47 +79,6 @@ const ModelInfo& model_info() {
 
 namespace {
 
-// A 3-vector or a row-major 3x3 matrix of a resource entry.
-Eigen::Vector3d vector_of(const json::Value& v, const std::string& where) {
-  const auto& a = v.array(where);
-  if (a.size() != 3) throw ConfigError(where + " must have 3 numbers");
-  return {a[0].number(where), a[1].number(where), a[2].number(where)};
-}
-
-Eigen::Matrix3d matrix_of(const json::Value& v, const std::string& where) {
-  const auto& a = v.array(where);
-  if (a.size() != 9) throw ConfigError(where + " must have 9 numbers (row-major 3x3)");
-  Eigen::Matrix3d m;
-  for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = a[static_cast<std::size_t>(i)].number(where);
-  return m;
-}
-
-const json::Value& member(const json::Value& v, const std::string& key, const std::string& where) {
-  const json::Value* m = v.find(key);
-  if (m == nullptr) throw ConfigError(where + " has no " + key);
-  return *m;
-}
-
-ModelDescription description_of(const json::Value& robot, const std::string& where) {
-  ModelDescription d;
-  for (const json::Value& j : member(robot, "joints", where).array(where + ".joints")) {
-    const std::string at = where + ".joints[" + std::to_string(d.joints.size()) + "]";
-    d.joints.push_back({member(j, "name", at).string(at), member(j, "kind", at).string(at),
-                        static_cast<int>(member(j, "parent", at).number(at)), vector_of(member(j, "axis", at), at),
-                        {matrix_of(member(j, "rotation", at), at), vector_of(member(j, "translation_m", at), at)},
-                        member(j, "mass_kg", at).number(at), vector_of(member(j, "com_m", at), at),
-                        matrix_of(member(j, "inertia_kgm2", at), at)});
-  }
-  for (const json::Value& f : member(robot, "frames", where).array(where + ".frames")) {
-    const std::string at = where + ".frames[" + std::to_string(d.frames.size()) + "]";
-    d.frames.push_back({member(f, "name", at).string(at), member(f, "kind", at).string(at),
-                        static_cast<int>(member(f, "parent_joint", at).number(at)),
-                        static_cast<int>(member(f, "parent_frame", at).number(at)),
-                        {matrix_of(member(f, "rotation", at), at), vector_of(member(f, "translation_m", at), at)}});
-  }
-  return d;
-}
-
 class EstimatorSlave final : public Slave {
  public:
   EstimatorSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging, std::string resources)
@@ -154,18 +114,13 @@ class EstimatorSlave final : public Slave {
   StateEstimator make_estimator() {
     const json::Value robots = json::Value::parse(read_resource("estimator_robots.json"));
     const std::string& robot = string(r("robot"));
-    const json::Value* entry = robots.find(robot);
-    if (entry == nullptr) {
-      std::string valid;
-      for (const auto& [name, _] : robots.object("estimator_robots.json")) valid += (valid.empty() ? "" : ", ") + name;
-      throw ConfigError("unknown robot '" + robot + "'; valid robots: " + valid);
-    }
+    const json::Value* entry = &robot_entry(robots, robot, "estimator_robots.json");
     const std::string where = "estimator_robots.json " + robot;
     std::vector<std::string> joints;
     for (const json::Value& j : member(*entry, "joint_names", where).array(where)) joints.push_back(j.string(where));
     joint_count_ = joints.size();
     const double length = real(r("foot_length_m")), width = real(r("foot_width_m"));
-    LegKinematics legs(RobotModel(description_of(*entry, where)), member(*entry, "left_sole_frame", where).string(where),
+    LegKinematics legs(RobotModel(model_of(*entry, where)), member(*entry, "left_sole_frame", where).string(where),
                        member(*entry, "right_sole_frame", where).string(where), joints,
                        length > 0 ? length : member(*entry, "foot_length_m", where).number(where),
                        width > 0 ? width : member(*entry, "foot_width_m", where).number(where),
