@@ -237,7 +237,7 @@ def kinematics_robots() -> dict[str, dict]:
     toe-off when a terrain is given) and every other setting as kinematics/params.hpp names it."""
     from ismpc.fmus.fmi.kinematics_io import PARAMETERS
     from ismpc.fmus.kinematics.controller import KinematicController
-    from ismpc.fmus.kinematics.native_core import native_params
+    from ismpc.fmus.kinematics.native_core import native_params, robot_arguments
     from ismpc.robots import load_robot
     from ismpc.robots.spec import ROBOT_NAMES
 
@@ -247,12 +247,11 @@ def kinematics_robots() -> dict[str, dict]:
         spec = load_robot(name)
         ctrl = KinematicController.from_robot(spec, float(defaults["swing_height_m"]),
                                               iterations_per_tick=int(defaults["iterations_per_tick"]))
-        ik = ctrl.ik
+        joints, frames, lower, upper, posture, left, right, torso = robot_arguments(ctrl)
         out[name] = {
-            **_model_json(ik.model), "lower_rad": _flat(ik.lower_rad), "upper_rad": _flat(ik.upper_rad),
-            "initial_posture_rad": {j: float(x) for j, x in spec.initial_posture_rad.items()},
-            "left_sole_frame": spec.left_sole_frame, "right_sole_frame": spec.right_sole_frame,
-            "torso_frame": spec.torso_link, "joint_names": list(spec.joint_names),
+            **_model_json(ctrl.ik.model), "lower_rad": _flat(lower), "upper_rad": _flat(upper),
+            "initial_posture_rad": posture, "left_sole_frame": left, "right_sole_frame": right,
+            "torso_frame": torso, "joint_names": list(spec.joint_names),
             "foot_length_m": float(spec.foot_length_m), "foot_width_m": float(spec.foot_width_m),
             "params": native_params(ctrl)}
     return out
