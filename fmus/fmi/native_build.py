@@ -247,7 +247,7 @@ def kinematics_robots() -> dict[str, dict]:
         spec = load_robot(name)
         ctrl = KinematicController.from_robot(spec, float(defaults["swing_height_m"]),
                                               iterations_per_tick=int(defaults["iterations_per_tick"]))
-        joints, frames, lower, upper, posture, left, right, torso = robot_arguments(ctrl)
+        _, _, lower, upper, posture, left, right, torso = robot_arguments(ctrl)
         out[name] = {
             **_model_json(ctrl.ik.model), "lower_rad": _flat(lower), "upper_rad": _flat(upper),
             "initial_posture_rad": posture, "left_sole_frame": left, "right_sole_frame": right,
