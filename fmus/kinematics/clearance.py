@@ -45,6 +45,7 @@ class SoleClearance:
 
     def __init__(self, terrain: Terrain, foot_length_m: float, foot_width_m: float,
                  margin_m: float = 0.02) -> None:
+        self.terrain, self.foot_length_m, self.foot_width_m = terrain, foot_length_m, foot_width_m
         self.half_m = (0.5 * foot_length_m, 0.5 * foot_width_m)
         self.margin_m = margin_m
         # (x0, x1, y0, y1, height at x0, dz/dx): patches are level, ramps rise along +x

@@ -145,7 +145,14 @@ class KinematicController:
     the double support ends with the CoM less than this (m) above the rear tread (None: only before
     a step down). arm_swing: it drives the shoulder pitch joints (against the legs on running
     steps, at the stance angles otherwise), the IK the other joints; None: the IK moves every joint.
+
+    use_native_core: reset() and step() run on the C++ core (ismpc._native.kinematics, the same
+    steps; native_core.py builds it from this controller's configuration at each reset), a
+    class attribute; off by default while kinematics.fmu embeds this Python implementation. On
+    the core, ``state`` stays None (the core holds the state).
     """
+
+    use_native_core = False
 
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
                  initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
@@ -183,6 +190,7 @@ class KinematicController:
         self.iterations_per_tick = iterations_per_tick
         self.tolerance_m = tolerance_m
         self.state: ControllerState | None = None
+        self._native = None   # the C++ core, from a reset with use_native_core
 
     @classmethod
     def from_robot(cls, spec, swing_height_m: float, delta_s: float | None = None,
@@ -230,6 +238,10 @@ class KinematicController:
         the upright torso and com_position_m (default: the posture's CoM, horizontally at
         the feet midpoint).
         """
+        if self.use_native_core:
+            return self._reset_native(left_sole, right_sole, joint_positions_rad, base_in_world, com_position_m,
+                                      t_s, max_iterations)
+        self._native = None
         joints = (self.ik.reference_posture_rad if joint_positions_rad is None
                   else self.ik.posture_vector(joint_positions_rad))
         if base_in_world is None:
@@ -273,6 +285,15 @@ class KinematicController:
         previous tick, for the running stabiliser (ignored without one, in flights and in plans
         that do not run), the heading correction and, in flights, the attitude feedback.
         """
+        if self._native is not None:
+            from ismpc.fmus.kinematics import native_core
+            from ismpc.fmus.planner._convert import plan_in
+
+            result = self._native.step(float(t_s), np.asarray(com_ref_position_m, dtype=float),
+                                       np.asarray(com_ref_velocity_mps, dtype=float), plan_in(plan),
+                                       native_core.pose_in(next_footstep), native_core.phase_in(phase),
+                                       native_core.feedback_in(feedback))
+            return native_core.output_out(result, self.ik.joint_names)
         if self.state is None:
             raise ConfigError("KinematicController.step called before reset(): reset it on the robot's feet")
         if t_s < self.state.t_s - 1e-9:
@@ -355,6 +376,19 @@ class KinematicController:
             and (phase.support == schedule.support or schedule.support == "none")
             and abs(phase.time_left_s - (schedule.phase_end_s - t_s)) <= self.delta_s + 1e-9)
         return self._output(result, v, poses["left"], poses["right"], agrees)
+
+    def _reset_native(self, left_sole, right_sole, joint_positions_rad, base_in_world, com_position_m, t_s: float,
+                      max_iterations: int) -> ControllerOutput:
+        """reset() on a new C++ core of this configuration; step() then runs on it."""
+        from ismpc.fmus.kinematics import native_core
+
+        self.state, self._native = None, native_core.make_core(self)
+        joints = None if joint_positions_rad is None else self.ik.posture_vector(joint_positions_rad)
+        rotation, translation = native_core.base_in(base_in_world)
+        com = None if com_position_m is None else np.asarray(com_position_m, dtype=float)
+        result = self._native.reset(native_core.pose_in(left_sole), native_core.pose_in(right_sole), joints,
+                                    rotation, translation, com, float(t_s), int(max_iterations))
+        return native_core.output_out(result, self.ik.joint_names)
 
     def _heading(self, t_s: float, plan_runs: bool, schedule, feedback: SupportFeedback | None,
                  plan: Plan) -> HeadingCorrection:

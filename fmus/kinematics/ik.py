@@ -41,9 +41,9 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 class WholeBodyIk:
     """Differential IK for a floating-base humanoid; holds the model and one QP workspace.
 
-    use_native_core: solve() runs on the C++ core (ismpc._native.kinematics, the same steps), a
-    class attribute; off by default while kinematics.fmu embeds this Python implementation, so
-    that an in-process run and a run through the FMU stay the same run.
+    use_native_core: solve() and velocities() run on the C++ core (ismpc._native.kinematics, the
+    same steps), a class attribute; off by default while kinematics.fmu embeds this Python
+    implementation, so that an in-process run and a run through the FMU stay the same run.
     """
 
     use_native_core = False
@@ -248,8 +248,8 @@ class WholeBodyIk:
             iterations += 1
         return IkResult(q, errors, iterations, self._within(errors, tolerance_m, tolerance_rad), kin)
 
-    def _solve_native(self, q, targets: IkTargets, max_iterations: int, tolerance_m: float,
-                      tolerance_rad: float) -> IkResult:
+    def _native_core(self):
+        """The C++ WholeBodyIk of this model and these weights (made again when the weights change)."""
         if self._native is None or self._native[1] != self.weights:   # built with these weights
             from dataclasses import asdict
 
@@ -261,7 +261,11 @@ class WholeBodyIk:
             self._native = (core.WholeBodyIk(joints, frames, names["left"], names["right"], names["torso"],
                                              self.lower_rad, self.upper_rad, self.reference_posture_rad,
                                              asdict(self.weights), names.get("waist")), self.weights)
-        native = self._native[0]
+        return self._native[0]
+
+    def _solve_native(self, q, targets: IkTargets, max_iterations: int, tolerance_m: float,
+                      tolerance_rad: float) -> IkResult:
+        native = self._native_core()
         native.reference_posture_rad = self.reference_posture_rad   # callers may have changed it
         left, right = targets.left_sole_in_world, targets.right_sole_in_world
         posture = None if targets.posture_rad is None else np.asarray(targets.posture_rad, dtype=float)
@@ -285,6 +289,9 @@ class WholeBodyIk:
         the IK weights, no limits (a feed-forward for joint servos). fixed_joints (actuated joints,
         solver order) move at fixed_rates_radps (rad/s, zero if None); the others make up for them.
         """
+        if self.use_native_core:
+            return self._velocities_native(kin, com_velocity_mps, left_sole_twist, right_sole_twist, left_weight,
+                                           right_weight, fixed_joints, fixed_rates_radps)
         w = self.weights
         jac = self._stacked_jacobian(kin)
         rhs = np.concatenate([com_velocity_mps, left_sole_twist, right_sole_twist, np.zeros(3)]
@@ -300,6 +307,16 @@ class WholeBodyIk:
         hessian = jac.T @ (row_w[:, None] * jac) + w.damping * np.eye(len(free))
         v[free] = np.linalg.solve(hessian, jac.T @ (row_w * rhs))
         return v
+
+    def _velocities_native(self, kin: TaskKinematics, com_velocity_mps, left_sole_twist, right_sole_twist,
+                           left_weight: float, right_weight: float, fixed_joints, fixed_rates_radps) -> np.ndarray:
+        """velocities() on the C++ core (the same operations)."""
+        rates = None if fixed_rates_radps is None else np.asarray(fixed_rates_radps, dtype=float)
+        return self._native_core().velocities(
+            kin.com_jacobian, kin.left_sole_jacobian, kin.right_sole_jacobian, kin.torso_jacobian, kin.waist_jacobian,
+            np.asarray(com_velocity_mps, dtype=float), np.asarray(left_sole_twist, dtype=float),
+            np.asarray(right_sole_twist, dtype=float), float(left_weight), float(right_weight),
+            [int(j) for j in fixed_joints], rates)
 
     def row_weights(self, left_scale: float = 1.0, right_scale: float = 1.0) -> np.ndarray:
         """Weight of each task row; the sole rows scaled by left_scale and right_scale."""

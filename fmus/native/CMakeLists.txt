@@ -101,8 +101,22 @@ set_source_files_properties(${ISMPC_PINOCCHIO_SOURCES} PROPERTIES COMPILE_DEFINI
   "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30")
 target_link_libraries(ismpc_estimator_core PUBLIC ismpc_planner_core)
 
-# the kinematic controller's whole-body IK: Pinocchio as above, ProxQP for the joint-limit box
-add_library(ismpc_kinematics_core STATIC src/kinematics/whole_body_ik.cpp)
+# the kinematic controller: its whole-body IK (Pinocchio as above, ProxQP for the joint-limit box)
+# and the modules around it (swing feet, gait schedule, clearance, toe-off, crouch, heading,
+# attitude, stabiliser, arm swing)
+add_library(ismpc_kinematics_core STATIC
+  src/kinematics/whole_body_ik.cpp
+  src/kinematics/params.cpp
+  src/kinematics/schedule.cpp
+  src/kinematics/clearance.cpp
+  src/kinematics/swing.cpp
+  src/kinematics/toe_off.cpp
+  src/kinematics/crouch.cpp
+  src/kinematics/heading.cpp
+  src/kinematics/attitude.cpp
+  src/kinematics/stabiliser.cpp
+  src/kinematics/arm_swing.cpp
+  src/kinematics/controller.cpp)
 target_include_directories(ismpc_kinematics_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")
 target_link_libraries(ismpc_kinematics_core PUBLIC ismpc_estimator_core)
 
@@ -134,7 +148,7 @@ if(SKBUILD)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_native NB_STATIC bindings/python/native.cpp bindings/python/planner.cpp
                       bindings/python/mpc.cpp bindings/python/estimator.cpp
-                      bindings/python/kinematics.cpp)
+                      bindings/python/kinematics.cpp bindings/python/kinematic_controller.cpp)
   target_link_libraries(_native PRIVATE ismpc_planner_core ismpc_mpc_core ismpc_estimator_core
                         ismpc_kinematics_core)
   install(TARGETS _native LIBRARY DESTINATION ismpc)

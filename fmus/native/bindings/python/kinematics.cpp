@@ -66,8 +66,11 @@ nb::tuple kinematics_tuple(const TaskKinematics& k) {
 }  // namespace
 }  // namespace ismpc
 
+void bind_kinematic_controller(nb::module_& m);
+
 void bind_kinematics(nb::module_& m) {
   using namespace ismpc;
+  bind_kinematic_controller(m);
   nb::class_<WholeBodyIk>(m, "WholeBodyIk", "The whole-body differential IK (whole_body_ik.hpp)")
       .def("__init__",
            [](WholeBodyIk* self, const std::vector<JointT>& joints, const std::vector<FrameT>& frames,
@@ -115,5 +118,25 @@ void bind_kinematics(nb::module_& m) {
           "q"_a, "com_m"_a, "left_rotation"_a, "left_m"_a, "right_rotation"_a, "right_m"_a, "torso_rotation"_a,
           "posture_rad"_a.none(), "waist_rotation"_a.none(), "left_weight"_a, "right_weight"_a,
           "fixed_joints"_a, "max_iterations"_a, "tolerance_m"_a, "tolerance_rad"_a,
-          "IK iterations from q: (q, errors as TaskErrors' fields, iterations, converged, kinematics)");
+          "IK iterations from q: (q, errors as TaskErrors' fields, iterations, converged, kinematics)")
+      .def(
+          "velocities",
+          [](const WholeBodyIk& ik, const MatrixXd& com_jacobian, const MatrixXd& left_jacobian,
+             const MatrixXd& right_jacobian, const MatrixXd& torso_jacobian, std::optional<MatrixXd> waist_jacobian,
+             const Vector3d& com_velocity_mps, const Eigen::Matrix<double, 6, 1>& left_twist,
+             const Eigen::Matrix<double, 6, 1>& right_twist, double left_weight, double right_weight,
+             const std::vector<int>& fixed_joints, std::optional<VectorXd> fixed_rates_radps) {
+            TaskKinematics k;
+            k.com_jacobian = com_jacobian;
+            k.left_sole_jacobian = left_jacobian;
+            k.right_sole_jacobian = right_jacobian;
+            k.torso_jacobian = torso_jacobian;
+            if (waist_jacobian) k.waist_jacobian = *waist_jacobian;
+            return ik.velocities(k, com_velocity_mps, left_twist, right_twist, left_weight, right_weight,
+                                 fixed_joints, fixed_rates_radps);
+          },
+          "com_jacobian"_a, "left_jacobian"_a, "right_jacobian"_a, "torso_jacobian"_a, "waist_jacobian"_a.none(),
+          "com_velocity_mps"_a, "left_twist"_a, "right_twist"_a, "left_weight"_a, "right_weight"_a,
+          "fixed_joints"_a, "fixed_rates_radps"_a.none(),
+          "the generalised velocity realising the task velocities at the kinematics of these Jacobians");
 }

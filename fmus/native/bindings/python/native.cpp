@@ -43,6 +43,6 @@ NB_MODULE(_native, m) {
   bind_mpc(mpc);
   nb::module_ estimator = m.def_submodule("estimator", "The state estimator core (CoM filter, leg kinematics)");
   bind_estimator(estimator);
-  nb::module_ kinematics = m.def_submodule("kinematics", "The whole-body IK core of the kinematic controller");
+  nb::module_ kinematics = m.def_submodule("kinematics", "The kinematic controller core and its whole-body IK");
   bind_kinematics(kinematics);
 }

@@ -291,4 +291,42 @@ IkResult WholeBodyIk::solve(const VectorXd& q0, const IkTargets& targets, int ma
   return out;
 }
 
+VectorXd WholeBodyIk::velocities(const TaskKinematics& kin, const Eigen::Vector3d& com_velocity_mps,
+                                 const Eigen::Matrix<double, 6, 1>& left_sole_twist,
+                                 const Eigen::Matrix<double, 6, 1>& right_sole_twist, double left_weight,
+                                 double right_weight, const std::vector<int>& fixed_joints,
+                                 const std::optional<VectorXd>& fixed_rates_radps) const {
+  const Impl& s = *impl_;
+  const int nv = s.model.nv;
+  const MatrixXd jac = s.stacked_jacobian(kin);
+  VectorXd rhs = VectorXd::Zero(jac.rows());
+  rhs << com_velocity_mps, left_sole_twist, right_sole_twist, VectorXd::Zero(jac.rows() - 15);
+  const VectorXd row_w = s.row_weights(left_weight, right_weight);
+  VectorXd v = VectorXd::Zero(nv);
+  std::vector<bool> fixed(nv, false);
+  for (size_t i = 0; i < fixed_joints.size(); ++i) {
+    const int j = fixed_joints[i];
+    if (j < 0 || j >= nv - 6) throw ConfigError("fixed joint " + std::to_string(j) + " is not an actuated joint");
+    fixed[6 + j] = true;
+    v[6 + j] = fixed_rates_radps ? (*fixed_rates_radps)[i] : 0.0;
+  }
+  std::vector<int> free;
+  for (int i = 0; i < nv; ++i)
+    if (!fixed[i]) free.push_back(i);
+  const int m = static_cast<int>(free.size());
+  MatrixXd jac_free(jac.rows(), m);
+  for (int a = 0; a < m; ++a) jac_free.col(a) = jac.col(free[a]);
+  if (m < nv) {
+    VectorXd moved = VectorXd::Zero(jac.rows());
+    for (int i = 0; i < nv; ++i)
+      if (fixed[i]) moved += jac.col(i) * v[i];
+    rhs -= moved;
+  }
+  MatrixXd hessian = jac_free.transpose() * row_w.asDiagonal() * jac_free;
+  hessian.diagonal().array() += s.weights.damping;
+  const VectorXd x = hessian.partialPivLu().solve(jac_free.transpose() * row_w.cwiseProduct(rhs));
+  for (int a = 0; a < m; ++a) v[free[a]] = x[a];
+  return v;
+}
+
 }  // namespace ismpc::kinematics

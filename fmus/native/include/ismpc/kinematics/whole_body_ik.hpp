@@ -90,6 +90,15 @@ class WholeBodyIk {
   // Up to max_iterations steps, until the position and rotation errors are within tolerance.
   IkResult solve(const VectorXd& q, const IkTargets& targets, int max_iterations, double tolerance_m,
                  double tolerance_rad);
+  // Generalised velocity (nv) realising the task velocities, torso and waist at rest: weighted
+  // damped least squares with the IK weights, no limits (a feed-forward for joint servos). Sole
+  // twists are (linear m/s, angular rad/s) in world axes; fixed_joints (actuated joints, solver
+  // order) move at fixed_rates_radps (none: at rest), the others make up for them.
+  VectorXd velocities(const TaskKinematics& kin, const Eigen::Vector3d& com_velocity_mps,
+                      const Eigen::Matrix<double, 6, 1>& left_sole_twist,
+                      const Eigen::Matrix<double, 6, 1>& right_sole_twist, double left_weight = 1.0,
+                      double right_weight = 1.0, const std::vector<int>& fixed_joints = {},
+                      const std::optional<VectorXd>& fixed_rates_radps = std::nullopt) const;
 
  private:
   struct Impl;

@@ -1,0 +1,139 @@
+"""The kinematic controller's C++ core (KinematicController.use_native_core) against controller.py:
+driven by the same inputs over whole scenario runs (the MPC on its own model plant, in process),
+both give the same joint targets and velocities, sole targets and flags to 1e-9.
+
+The Python controller solves its IK on the C++ WholeBodyIk too (WholeBodyIk.use_native_core,
+equal to ik.py's within 1e-9, 1e-7 with the joint-limit box active: tests/test_kinematics_native_ik.py),
+so that what is compared is the controller around it. The model plant has no sensors: the
+feedback both controllers get is made from the MPC's CoM and ZMP and the Python controller's
+last output, perturbed by known signals, so that the running stabiliser, the heading correction
+and the flight attitude feedback act."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ismpc.fmus.kinematics.attitude import base_pitch_rad
+from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
+from ismpc.fmus.kinematics.stabiliser import SupportFeedback
+from ismpc.fmus.mpc import ComState
+from ismpc.orchestrator.config import resolve
+from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
+from ismpc.orchestrator.plant.adapters import adapted_next_footstep, initial_feet, make_plant
+from ismpc.orchestrator.scenario.load import load_scenario
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+TOLERANCE = 1e-9
+NAN2 = (math.nan, math.nan)
+
+
+def _feedback(t_s: float, out, delta_s: float, last) -> SupportFeedback:
+    """A plant's measurement at t_s made of the MPC's values and the last output, perturbed."""
+    zmp = np.asarray(out.zmp_m, dtype=float)
+    com_ref = out.com_position_m - delta_s * out.com_velocity_mps
+    soles = (last.left_sole, last.right_sole)
+    grounded = (last.left_on_ground, last.right_on_ground)
+    yaw = tuple(p.yaw_rad + 0.03 * math.sin(2.0 * t_s + i) if g else math.nan
+                for i, (p, g) in enumerate(zip(soles, grounded)))
+    position = tuple((p.x_m + 0.004 * math.sin(3.0 * t_s), p.y_m - 0.003 * math.cos(t_s)) if g else NAN2
+                     for p, g in zip(soles, grounded))
+    return SupportFeedback(com_ref + np.array([0.006 * math.sin(1.3 * t_s), 0.004 * math.cos(0.7 * t_s), 0.0]),
+                           zmp + np.array([0.01 * math.sin(4.0 * t_s), 0.006 * math.cos(5.0 * t_s), 0.0]), zmp,
+                           com_ref, yaw, position, base_pitch_rad(last.q[3:7]) + 0.05 * math.sin(6.0 * t_s))
+
+
+def _controllers(cfg, **kwargs):
+    out = []
+    for native in (False, True):
+        ctrl = KinematicController.from_robot(cfg.robot, cfg.swing_height_m, cfg.mpc.delta_s,
+                                              terrain=cfg.scenario.terrain, **kwargs)
+        ctrl.ik.use_native_core = True
+        ctrl.use_native_core = native
+        out.append(ctrl)
+    return out
+
+
+def _differences(a, b) -> dict[str, float]:
+    """Largest absolute differences between two ControllerOutputs, by what they hold."""
+    same_flags = (a.left_on_ground == b.left_on_ground and a.right_on_ground == b.right_on_ground
+                  and a.phase_agrees == b.phase_agrees and a.ik_iterations == b.ik_iterations)
+    return {
+        "q": float(np.max(np.abs(a.q - b.q))), "v": float(np.max(np.abs(a.v - b.v))),
+        "soles": float(np.max(np.abs(np.r_[a.left_sole.as_array(), a.right_sole.as_array()]
+                                     - np.r_[b.left_sole.as_array(), b.right_sole.as_array()]))),
+        "errors": max(abs(getattr(a.errors, n) - getattr(b.errors, n)) for n in ("com_m", "left_sole_m", "right_sole_m")),
+        "flags": 0.0 if same_flags else 1.0,
+    }
+
+
+def compare_run(path: Path, until_s: float | None = None, flight_attitude_gain: float = 0.5,
+                timing: dict | None = None) -> tuple[dict[str, float], dict[str, float]]:
+    """(largest differences over the run, _note_features' record) of the Python and the native
+    controller on the scenario's MPC trajectory (model plant); timing, if given, collects their
+    step times (s)."""
+    import time
+
+    cfg = resolve(load_scenario(path), False)
+    chain = InProcessChain(cfg)
+    plant = make_plant("model", cfg, chain.plan)
+    py, cpp = _controllers(cfg, flight_attitude_gain=flight_attitude_gain)
+    f0 = chain.plan.footsteps[0]
+    feet = initial_feet(chain.plan, cfg.planner.foot_distance_m)
+    com0 = np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m])
+    outs = [c.reset(left_sole=feet["left"], right_sole=feet["right"], com_position_m=com0) for c in (py, cpp)]
+    worst = _differences(*outs)
+    delta = cfg.mpc.delta_s
+    ticks = int(round((cfg.scenario.duration_s if until_s is None else until_s) / delta))
+    features = {"ticks": ticks, "flight_ticks": 0, "heel_lift_ticks": 0, "heading_yaw_rad": 0.0,
+                "stabiliser_offset_m": 0.0, "lean_rad": 0.0, "arm_offset_rad": 0.0}
+    for k in range(ticks):
+        t = round(k * delta, 9)
+        state = plant.state()
+        out, _ = chain.tick(t, ComState(state.com_position_m, state.com_velocity_mps))
+        plant.step(out, chain)
+        side = out.support_side if out.support_side in ("left", "right", "both") else "both"
+        args = (round(t + delta, 9), out.com_position_m, out.com_velocity_mps, chain.plan,
+                adapted_next_footstep(out, chain.plan), PhaseInfo(out.phase, side, out.phase_time_left_s),
+                _feedback(t, out, delta, outs[0]))
+        stamps = [time.perf_counter()]
+        for i, c in enumerate((py, cpp)):
+            outs[i] = c.step(*args)
+            stamps.append(time.perf_counter())
+        if timing is not None:
+            timing.setdefault("python", []).append(stamps[1] - stamps[0])
+            timing.setdefault("native", []).append(stamps[2] - stamps[1])
+        for name, value in _differences(*outs).items():
+            worst[name] = max(worst[name], value)
+        _note_features(py, out, features)
+    return worst, features
+
+
+def _note_features(ctrl, out, features: dict) -> None:
+    """What of the controller acted at this tick (its Python state): flights, heel lifts, the
+    largest heading correction, stabiliser offset, chest lean and arm swing."""
+    state = ctrl.state
+    features["flight_ticks"] += out.phase == "flight"
+    features["heel_lift_ticks"] += any(f.on_ground and f.lifted is not None for f in state.feet.values())
+    features["heading_yaw_rad"] = max(features["heading_yaw_rad"], abs(state.heading.yaw_rad))
+    features["stabiliser_offset_m"] = max(features["stabiliser_offset_m"], float(np.hypot(*state.com_offset_m)))
+    features["lean_rad"] = max(features["lean_rad"], state.lean_rad)
+    if ctrl._arm_joints:
+        arms = np.array(ctrl._arm_joints)
+        offset = np.max(np.abs(state.q[7 + arms] - ctrl.ik.reference_posture_rad[arms]))
+        features["arm_offset_rad"] = max(features["arm_offset_rad"], float(offset))
+
+
+RUNS = [("hrp4_walk_flat.yaml", None), ("hrp4_overhang.yaml", None), ("hrp4_stairs.yaml", None),
+        ("paper/run_flat.yaml", None), ("op3_walk.yaml", None)]
+
+
+@pytest.mark.parametrize("name,until_s", RUNS)
+def test_the_native_controller_equals_the_python_one_over_a_run(name, until_s):
+    worst, features = compare_run(SCENARIOS / name, until_s)
+    assert features["ticks"] > 100
+    assert worst["flags"] == 0.0, worst
+    for key in ("q", "v", "soles", "errors"):
+        assert worst[key] <= TOLERANCE, (key, worst)
