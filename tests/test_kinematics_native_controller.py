@@ -45,12 +45,13 @@ def _feedback(t_s: float, out, delta_s: float, last) -> SupportFeedback:
                            com_ref, yaw, position, base_pitch_rad(last.q[3:7]) + 0.05 * math.sin(6.0 * t_s))
 
 
-def _controllers(cfg, **kwargs):
+def _controllers(cfg, python_ik_native: bool, **kwargs):
+    """(Python controller, native controller) of the run's robot and terrain."""
     out = []
     for native in (False, True):
         ctrl = KinematicController.from_robot(cfg.robot, cfg.swing_height_m, cfg.mpc.delta_s,
                                               terrain=cfg.scenario.terrain, **kwargs)
-        ctrl.ik.use_native_core = True
+        ctrl.ik.use_native_core = python_ik_native
         ctrl.use_native_core = native
         out.append(ctrl)
     return out
@@ -70,16 +71,16 @@ def _differences(a, b) -> dict[str, float]:
 
 
 def compare_run(path: Path, until_s: float | None = None, flight_attitude_gain: float = 0.5,
-                timing: dict | None = None) -> tuple[dict[str, float], dict[str, float]]:
+                timing: dict | None = None, python_ik_native: bool = True) -> tuple[dict[str, float], dict]:
     """(largest differences over the run, _note_features' record) of the Python and the native
     controller on the scenario's MPC trajectory (model plant); timing, if given, collects their
-    step times (s)."""
+    step times (s). python_ik_native: the Python controller's IK runs on the C++ core."""
     import time
 
     cfg = resolve(load_scenario(path), False)
     chain = InProcessChain(cfg)
     plant = make_plant("model", cfg, chain.plan)
-    py, cpp = _controllers(cfg, flight_attitude_gain=flight_attitude_gain)
+    py, cpp = _controllers(cfg, python_ik_native, flight_attitude_gain=flight_attitude_gain)
     f0 = chain.plan.footsteps[0]
     feet = initial_feet(chain.plan, cfg.planner.foot_distance_m)
     com0 = np.array([f0.x_m, f0.y_m, f0.z_m + f0.com_height_m])
@@ -126,14 +127,128 @@ def _note_features(ctrl, out, features: dict) -> None:
         features["arm_offset_rad"] = max(features["arm_offset_rad"], float(offset))
 
 
-RUNS = [("hrp4_walk_flat.yaml", None), ("hrp4_overhang.yaml", None), ("hrp4_stairs.yaml", None),
-        ("paper/run_flat.yaml", None), ("op3_walk.yaml", None)]
+# scenario, and what of the controller must have acted along it (_note_features' counts and
+# largest values): the run exercises that part of the port
+RUNS = [
+    ("hrp4_walk_flat.yaml", {}),
+    ("hrp4_overhang.yaml", {"lean_rad": 0.1, "heel_lift_ticks": 10}),        # crouch: lean, heel lift
+    ("hrp4_stairs.yaml", {"heel_lift_ticks": 10}),                           # clearance, toe-off
+    ("paper/run_flat.yaml", {"flight_ticks": 100, "heading_yaw_rad": 0.005,  # flights, heading,
+                             "stabiliser_offset_m": 0.001, "arm_offset_rad": 0.05}),  # stabiliser, arms
+    ("op3_walk.yaml", {}),
+]
 
 
-@pytest.mark.parametrize("name,until_s", RUNS)
-def test_the_native_controller_equals_the_python_one_over_a_run(name, until_s):
-    worst, features = compare_run(SCENARIOS / name, until_s)
+@pytest.mark.parametrize("name,acted", RUNS)
+def test_the_native_controller_equals_the_python_one_over_a_run(name, acted):
+    worst, features = compare_run(SCENARIOS / name)
     assert features["ticks"] > 100
+    for key, least in acted.items():
+        assert features[key] >= least, (key, features)
     assert worst["flags"] == 0.0, worst
     for key in ("q", "v", "soles", "errors"):
         assert worst[key] <= TOLERANCE, (key, worst)
+
+
+@pytest.mark.parametrize("name", ["hrp4_stairs.yaml", "paper/run_flat.yaml"])
+def test_the_native_controller_is_near_the_all_python_one(name):
+    # against the controller on ik.py's IK: the iterations differ by roundings (1e-15), which the
+    # IK's contraction keeps small in q; the velocities' least squares (damping 1e-6 against task
+    # weights up to 10) amplifies them by its condition number (measured: 2e-10 rad, 8e-9 rad/s)
+    worst, _ = compare_run(SCENARIOS / name, python_ik_native=False)
+    assert worst["flags"] == 0.0, worst
+    assert worst["q"] <= 1e-8 and worst["soles"] <= 1e-8, worst
+    assert worst["v"] <= 1e-7, worst
+
+
+def main() -> None:
+    """Step times (median ms) of the Python controller (Python IK, C++ IK) and the native one, and
+    the native one's largest difference from the all-Python controller, per run."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=main.__doc__)
+    parser.add_argument("--seconds", type=float, default=None, help="simulated time per run (default: whole)")
+    args = parser.parse_args()
+    print("| scenario | Python, Python IK | Python, C++ IK | C++ controller | max diff (q, v) from all-Python |")
+    print("|---|---|---|---|---|")
+    for name, _ in RUNS:
+        times_py, times_mixed = {}, {}
+        worst, _ = compare_run(SCENARIOS / name, args.seconds, timing=times_py, python_ik_native=False)
+        compare_run(SCENARIOS / name, args.seconds, timing=times_mixed, python_ik_native=True)
+        ms = [1e3 * float(np.median(t)) for t in (times_py["python"], times_mixed["python"],
+                                                    times_py["native"] + times_mixed["native"])]
+        print(f"| `{name}` | {ms[0]:.3f} | {ms[1]:.3f} | {ms[2]:.3f} | {worst['q']:.1e} rad, {worst['v']:.1e} rad/s |")
+
+
+if __name__ == "__main__":
+    main()
+
+
+def _hrp4():
+    from ismpc.fmus.common.terrain import Patch, Terrain
+    from ismpc.robots import load_robot
+
+    terrain = Terrain(patches=(Patch((-1.0, 0.7), (-1.0, 1.0), 0.0), Patch((0.7, 2.0), (-1.0, 1.0), 0.08)))
+    return KinematicController.from_robot(load_robot("hrp4"), 0.08, terrain=terrain, flight_attitude_gain=0.3)
+
+
+def test_native_params_are_json_and_give_the_same_core():
+    import json
+
+    from ismpc.fmus.kinematics import native_core
+
+    ctrl = _hrp4()
+    params = native_core.native_params(ctrl)
+    assert set(params) == {"delta_s", "swing_height_m", "weights", "iterations_per_tick", "tolerance_m",
+                           "waist_frame", "clearance", "toe_off_foot_length_m", "crouch_lean",
+                           "crouch_heel_lift_below_m", "arm_swing", "stabiliser", "heading_time_constant_s",
+                           "flight_attitude_gain"}
+    assert params["arm_swing"]["left_joint"] == "L_SHOULDER_P" and len(params["clearance"]["terrain"]["patches"]) == 2
+    from ismpc._native import kinematics as core
+
+    again = core.KinematicController(*native_core.robot_arguments(ctrl), json.loads(json.dumps(params)))
+    first = native_core.make_core(ctrl).reset(None, None, None, None, None, None, 0.0, 100)
+    second = again.reset(None, None, None, None, None, None, 0.0, 100)
+    np.testing.assert_array_equal(first[0], second[0])
+    assert list(again.joint_names) == list(ctrl.ik.joint_names)
+
+
+@pytest.mark.parametrize("change,message", [
+    ({"delta_s": 0.0}, "delta_s = 0.000000 s: the control period must be positive"),
+    ({"swing_height_m": -0.1}, "swing_height_m = "),
+    ({"flight_attitude_gain": 1.5}, "flight_attitude_gain = 1.500000: give a gain in"),
+    ({"heading_time_constant_s": 0.0}, "heading_time_constant_s = "),
+    ({"crouch_lean": {"start_m": 0.5, "full_m": 0.6, "max_rad": 0.3}}, "crouch lean: need start_m > full_m"),
+    ({"stabiliser": {"zmp_gain_per_s": 1.0, "leak_s": 0.0, "max_offset_m": 0.05}}, "leak_s = 0.000000"),
+    ({"arm_swing": {"left_joint": "NO_SHOULDER", "right_joint": "R_SHOULDER_P", "gain_radpm": 0.8}},
+     "arm_swing.left_joint = 'NO_SHOULDER' is not a joint"),
+    ({"swing_hieght_m": 0.1}, "unknown setting 'swing_hieght_m'"),
+    ({"weights": {"com": 1.0, "foot": 2.0}}, "weights: unknown setting 'foot'"),
+    ({"waist_frame": "no_waist"}, "frame 'no_waist' \\(waist\\) is not in the model"),
+])
+def test_invalid_native_settings_raise_a_config_error_naming_the_setting(change, message):
+    from ismpc._native import kinematics as core
+    from ismpc.fmus.common.errors import ConfigError
+    from ismpc.fmus.kinematics import native_core
+
+    ctrl = _hrp4()
+    params = {**native_core.native_params(ctrl), **change}
+    with pytest.raises(ConfigError, match=message):
+        core.KinematicController(*native_core.robot_arguments(ctrl), params)
+
+
+def test_the_native_controller_checks_its_calls():
+    from ismpc.fmus.common.errors import ConfigError, PlanError
+    from ismpc.fmus.common.plan import Footstep, Plan
+
+    ctrl = _hrp4()
+    ctrl.use_native_core = True
+    plan = Plan((Footstep(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, "walk", 0.78, "both"),))
+    with pytest.raises(ConfigError, match="called before reset"):
+        ctrl.step(0.01, np.zeros(3), np.zeros(3), plan)
+    with pytest.raises(ConfigError, match="unknown joints"):
+        ctrl.reset(joint_positions_rad={"NO_JOINT": 0.1})
+    out = ctrl.reset(t_s=1.0)
+    assert out.errors.max_position_m <= 1e-7 and out.left_on_ground and out.right_on_ground
+    with pytest.raises(PlanError, match="step at t = 0.5000 s after a tick at 1.0000 s"):
+        ctrl.step(0.5, np.zeros(3), np.zeros(3), plan)

@@ -97,3 +97,22 @@ def test_native_ik_reports_a_missing_frame():
     with pytest.raises(ConfigError, match="'no_such_sole' \\(left\\)"):
         core.WholeBodyIk(joints, frames, "no_such_sole", "r_sole", "torso", py.lower_rad, py.upper_rad,
                          py.reference_posture_rad, {}, None)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_native_ik_velocities_equal_the_python_ones(name):
+    # the least squares of the feed-forward velocities, with joints fixed at given rates or not: its
+    # damping (1e-6) against the task weights (up to 10) makes it ill-conditioned, so LAPACK's and
+    # Eigen's LU differ by more than the iterations do
+    py, cpp = _iks(name, True)
+    rng = np.random.default_rng(5)
+    q = _configuration(py, rng, 0.2)
+    kin = py.kinematics(q)
+    com, left, right = rng.uniform(-0.3, 0.3, 3), rng.uniform(-0.5, 0.5, 6), rng.uniform(-0.5, 0.5, 6)
+    for fixed, rates in (((), None), ((0, 3), None), ((1, 4), np.array([0.3, -0.2]))):
+        a = py.velocities(kin, com, left, right, 0.4, 1.0, fixed, rates)
+        b = cpp.velocities(kin, com, left, right, 0.4, 1.0, fixed, rates)
+        scale = max(1.0, float(np.max(np.abs(a))))
+        np.testing.assert_allclose(a, b, atol=1e-8 * scale, rtol=0)
+        if rates is not None:
+            np.testing.assert_array_equal(b[6 + np.array(fixed)], rates)

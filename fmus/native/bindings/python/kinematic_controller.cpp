@@ -9,7 +9,7 @@
 // FMI codes of types.hpp, the feedback as (com_position_m, cop_m, zmp_ref_m, com_ref_position_m,
 // sole_yaw_rad, sole_position_m (2 x 2), base_pitch_rad); an output as (q, v, errors as
 // TaskErrors' fields, left sole, right sole, left_on_ground, right_on_ground, ik_iterations,
-// phase_agrees).
+// phase_agrees). plan_swing and SwingTrajectory give the swing module alone, for its tests.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/array.h>
@@ -20,12 +20,15 @@
 #include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
+#include <memory>
 #include <set>
 #include <string>
 #include <tuple>
 #include <type_traits>
 
+#include "ismpc/kinematics/clearance.hpp"
 #include "ismpc/kinematics/controller.hpp"
+#include "ismpc/kinematics/swing.hpp"
 #include "robot_description.hpp"
 
 namespace nb = nanobind;
@@ -109,6 +112,11 @@ void read_part(Fields& f, const char* key, std::optional<T>& part, ReadFields re
   part = value;
 }
 
+void read_clearance(Fields& c, SoleClearanceParams& s) {
+  if (c.has("terrain")) s.terrain = terrain_of(c.at("terrain"));
+  c.read("foot_length_m", s.foot_length_m), c.read("foot_width_m", s.foot_width_m), c.read("margin_m", s.margin_m);
+}
+
 KinematicParams params_of(const nb::dict& d) {
   KinematicParams p;
   Fields f(d, "kinematic params");
@@ -124,10 +132,7 @@ KinematicParams params_of(const nb::dict& d) {
   f.read("iterations_per_tick", p.iterations_per_tick);
   f.read("tolerance_m", p.tolerance_m);
   f.read("waist_frame", p.waist_frame);
-  read_part(f, "clearance", p.clearance, [](Fields& c, SoleClearanceParams& s) {
-    if (c.has("terrain")) s.terrain = terrain_of(c.at("terrain"));
-    c.read("foot_length_m", s.foot_length_m), c.read("foot_width_m", s.foot_width_m), c.read("margin_m", s.margin_m);
-  });
+  read_part(f, "clearance", p.clearance, read_clearance);
   f.read("toe_off_foot_length_m", p.toe_off_foot_length_m);
   read_part(f, "crouch_lean", p.crouch_lean, [](Fields& c, CrouchLean& lean) {
     c.read("start_m", lean.start_m), c.read("full_m", lean.full_m), c.read("max_rad", lean.max_rad);
@@ -184,11 +189,58 @@ std::optional<PhaseInfo> phase_in(const std::optional<PhaseT>& t) {
   return PhaseInfo{static_cast<GaitPhase>(phase), static_cast<Support>(support), time_left_s};
 }
 
+// A swing trajectory with the clearance it refers to (tests of the swing module).
+struct Swing {
+  std::shared_ptr<const SoleClearance> clearance;
+  SwingTrajectory trajectory;
+};
+
+void bind_swing(nb::module_& m) {
+  nb::class_<Swing>(m, "SwingTrajectory", "A swing foot trajectory (swing.hpp)")
+      .def("sample",
+           [](const Swing& s, double t_s) {
+             const SwingSample x = s.trajectory.sample(t_s);
+             return nb::make_tuple(pose_out(x.pose), Eigen::VectorXd(x.velocity), Eigen::VectorXd(x.acceleration));
+           },
+           "t_s"_a, "(pose, velocity, acceleration) at t_s, over (x, y, z, yaw, slope)")
+      .def("retarget",
+           [](const Swing& s, double t_s, const PoseT& target, std::optional<double> touchdown_s) {
+             return Swing{s.clearance, retarget_swing(s.trajectory, t_s, pose_in(target), touchdown_s)};
+           },
+           "t_s"_a, "target"_a, "touchdown_s"_a.none() = nb::none())
+      .def_prop_ro("apex_s", [](const Swing& s) { return s.trajectory.apex_s; })
+      .def_prop_ro("touchdown_s", [](const Swing& s) { return s.trajectory.touchdown_s; })
+      .def_prop_ro("apex_z_m", [](const Swing& s) { return s.trajectory.apex_z_m; })
+      .def_prop_ro("move_window",
+                   [](const Swing& s) { return std::make_pair(s.trajectory.move_start_s, s.trajectory.move_end_s); });
+  m.def(
+      "plan_swing",
+      [](const PoseT& liftoff, const PoseT& target, double liftoff_s, double touchdown_s, double apex_height_m,
+         std::optional<nb::dict> clearance, double liftoff_velocity_z_mps, double landing_velocity_z_mps,
+         double toe_down_rad) {
+        Swing s;
+        if (clearance) {
+          Fields c(*clearance, "clearance");
+          SoleClearanceParams params;
+          read_clearance(c, params);
+          c.done();
+          s.clearance = std::make_shared<const SoleClearance>(params);
+        }
+        s.trajectory = plan_swing(pose_in(liftoff), pose_in(target), liftoff_s, touchdown_s, apex_height_m,
+                                  s.clearance.get(), liftoff_velocity_z_mps, landing_velocity_z_mps, toe_down_rad);
+        return s;
+      },
+      "liftoff"_a, "target"_a, "liftoff_s"_a, "touchdown_s"_a, "apex_height_m"_a, "clearance"_a.none() = nb::none(),
+      "liftoff_velocity_z_mps"_a = 0.0, "landing_velocity_z_mps"_a = 0.0, "toe_down_rad"_a = 0.0,
+      "a swing (swing.hpp's plan_swing); clearance: native_params' clearance dict, None: level ground");
+}
+
 }  // namespace
 }  // namespace ismpc
 
 void bind_kinematic_controller(nb::module_& m) {
   using namespace ismpc;
+  bind_swing(m);
   nb::class_<KinematicController>(m, "KinematicController", "The kinematic controller (controller.hpp)")
       .def("__init__",
            [](KinematicController* self, const std::vector<JointT>& joints, const std::vector<FrameT>& frames,
