@@ -19,6 +19,7 @@ import pytest
 from ismpc.fmus.kinematics.attitude import base_pitch_rad
 from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.stabiliser import SupportFeedback
+from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.fmus.mpc import ComState
 from ismpc.orchestrator.config import resolve
 from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
@@ -252,3 +253,23 @@ def test_the_native_controller_checks_its_calls():
     assert out.errors.max_position_m <= 1e-7 and out.left_on_ground and out.right_on_ground
     with pytest.raises(PlanError, match="step at t = 0.5000 s after a tick at 1.0000 s"):
         ctrl.step(0.5, np.zeros(3), np.zeros(3), plan)
+
+
+def test_native_reset_on_a_measured_state_and_standing_feet_equal_the_python_ones():
+    import pinocchio as pin
+
+    py, cpp = _hrp4(), _hrp4()
+    py.ik.use_native_core = cpp.ik.use_native_core = True
+    cpp.use_native_core = True
+    rng = np.random.default_rng(3)
+    posture = {n: float(v) for n, v in zip(py.ik.joint_names,
+                                             py.ik.reference_posture_rad + rng.uniform(-0.05, 0.05, py.ik.n_joints))}
+    base = pin.SE3(pin.rpy.rpyToMatrix(0.02, -0.03, 0.4), np.array([0.3, -0.2, 0.75]))
+    cases = [dict(joint_positions_rad=posture, base_in_world=base, t_s=0.5),
+             dict(joint_positions_rad=posture, com_position_m=np.array([0.01, 0.0, 0.7])),
+             dict(left_sole=FootPose(0.1, 0.1, 0.02, 0.3), right_sole=FootPose(0.12, -0.1, 0.0, 0.25), max_iterations=7)]
+    for kwargs in cases:
+        a, b = py.reset(**kwargs), cpp.reset(**kwargs)
+        assert _differences(a, b) == {"q": 0.0, "v": 0.0, "soles": 0.0, "errors": 0.0, "flags": 0.0}, kwargs
+    native = cpp._native.standing_feet(py.ik.posture_vector(posture))
+    assert native == tuple(tuple(f.as_array()) for f in py.standing_feet(posture))
