@@ -212,6 +212,11 @@ def test_native_params_are_json_and_give_the_same_core():
     second = again.reset(None, None, None, None, None, None, 0.0, 100)
     np.testing.assert_array_equal(first[0], second[0])
     assert list(again.joint_names) == list(ctrl.ik.joint_names)
+    from ismpc.robots import load_robot
+
+    of_robot = native_core.native_params_of_robot(load_robot("hrp4"), 0.08, terrain=ctrl.clearance.terrain,
+                                                  flight_attitude_gain=0.3)
+    assert of_robot == params
 
 
 @pytest.mark.parametrize("change,message", [

@@ -31,7 +31,7 @@ enum class Support { both = 0, left = 1, right = 2, none = 3 };
 // reported in ControllerOutput::phase_agrees; the plan alone drives the feet.
 struct PhaseInfo {
   GaitPhase phase = GaitPhase::double_support;
-  Support support = Support::both;  // left, right or both (the MPC's "none" in a flight counts as both)
+  Support support = Support::both;  // the MPC's support side; in the plan's flights any side agrees
   double time_left_s = 0;
 };
 
