@@ -63,11 +63,15 @@ def test_the_fmu_chain_gives_the_physics_plant_the_in_process_joint_targets():
 RUN_FLAT = SCENARIO.parent / "paper" / "run_flat.yaml"
 
 
-def test_the_kinematics_fmu_applies_the_running_stabiliser_as_in_process():
+def test_the_kinematics_fmu_applies_the_running_stabiliser_as_in_process(monkeypatch):
     """3.5 s of paper 7.2 in PyBullet (the walking step, then 1.1 s of running): the plant's
     measured CoM and centre of pressure go to kinematics.fmu through the host ports and the
-    MPC's ZMP through the wiring; its joint targets equal the in-process controller's, whose
-    running stabiliser moved the CoM target (so the FMU's did too)."""
+    MPC's ZMP through the wiring; its joint targets (the C++ controller) equal the in-process
+    Python controller's within 1e-9, whose running stabiliser moved the CoM target (so the FMU's
+    did too)."""
+    from ismpc.fmus.kinematics.controller import KinematicController
+
+    monkeypatch.setattr(KinematicController, "use_native_core", False)   # its state: the offset
     cfg = resolve(load_scenario(RUN_FLAT))
     delta = cfg.mpc.delta_s
     inproc = InProcessChain(cfg)

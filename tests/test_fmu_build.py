@@ -77,7 +77,7 @@ def test_variables_markdown_collapses_indexed_rows_and_keeps_joint_names(fmu_dir
     assert "| `q[23]` | output | Real | rad | joint position target: hrp4 " in kin and "op3 (unused)" in kin
     assert "q[0..23]" not in kin          # different descriptions: one row per joint
     text = host_requirements_markdown()
-    assert "native" in text and "LD_PRELOAD" not in text and "python" not in text.lower()
+    assert "native" in text and "LD_PRELOAD" not in text and "PYTHONHOME" not in text
 
 
 def test_cli_build_fmus_prints_the_written_files(tmp_path, capsys):

@@ -11,6 +11,9 @@ from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import load_robot
 
+# the Python implementation's internals (its state): the twin of the C++ core
+pytestmark = pytest.mark.usefixtures("python_kinematics")
+
 # per robot: swing apex (m), step length (m), single support (s), double support (s)
 GAITS = {"hrp4": (0.06, 0.25, 0.7, 0.2), "op3": (0.03, 0.07, 0.5, 0.15)}
 

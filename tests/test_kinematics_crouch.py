@@ -11,6 +11,9 @@ from ismpc.fmus.kinematics.crouch import CrouchLean, plan_height_m
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import load_robot
 
+# the Python implementation's internals (its state): the twin of the C++ core
+pytestmark = pytest.mark.usefixtures("python_kinematics")
+
 
 def test_the_lean_grows_with_the_depth_of_the_crouch():
     lean = CrouchLean(0.72, 0.58, 0.4)

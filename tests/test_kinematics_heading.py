@@ -14,6 +14,9 @@ from ismpc.fmus.kinematics.stabiliser import SupportFeedback
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import load_robot
 
+# the Python implementation's internals (its state): the twin of the C++ core
+pytestmark = pytest.mark.usefixtures("python_kinematics")
+
 
 def _rotation(angle_rad: float) -> np.ndarray:
     c, s = math.cos(angle_rad), math.sin(angle_rad)

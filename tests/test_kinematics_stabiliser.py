@@ -11,6 +11,9 @@ from ismpc.fmus.kinematics.controller import KinematicController
 from ismpc.fmus.kinematics.stabiliser import RunStabiliser, SupportFeedback
 from ismpc.robots import load_robot
 
+# the Python implementation's internals (its state): the twin of the C++ core
+pytestmark = pytest.mark.usefixtures("python_kinematics")
+
 STAB = RunStabiliser(zmp_gain_per_s=2.0, leak_s=0.4, max_offset_m=0.05)
 
 

@@ -148,11 +148,12 @@ class KinematicController:
 
     use_native_core: reset() and step() run on the C++ core (ismpc._native.kinematics, the same
     steps; native_core.py builds it from this controller's configuration at each reset), a
-    class attribute; off by default while kinematics.fmu embeds this Python implementation. On
-    the core, ``state`` stays None (the core holds the state).
+    class attribute, on by default: the core kinematics.fmu runs too, so that both routes run the
+    same code. False keeps this Python implementation, the tests' reference. On the core,
+    ``state`` stays None (the core holds the state).
     """
 
-    use_native_core = False
+    use_native_core = True
 
     def __init__(self, robot_urdf_path: str, left_sole_frame: str, right_sole_frame: str, torso_frame: str,
                  initial_posture_rad: Mapping[str, float], delta_s: float, swing_height_m: float,
