@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from ismpc.fmus.kinematics import controller as controller_module
 from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
@@ -42,6 +43,7 @@ def _worst_sole_error_m(until_s: float) -> tuple[float, float]:
     return worst
 
 
+@pytest.mark.usefixtures("python_kinematics")     # RUNNING_SWING_TOE_DOWN_RAD changed: the Python twin
 def test_the_rear_foot_of_a_running_swing_stays_within_reach_on_the_ramps(monkeypatch):
     # the ramps lie under the running steps of 6.4-8.8 s; the plan's own CoM, no physics
     error_m, t_s = _worst_sole_error_m(9.0)
