@@ -90,18 +90,28 @@ def test_cli_build_fmus_prints_the_written_files(tmp_path, capsys):
     assert set(NATIVE) == set(KINDS)
 
 
-def test_native_binaries_are_compiled_once_per_source_hash(tmp_path, monkeypatch):
+def test_native_binaries_are_compiled_once_and_fmus_packed_once(tmp_path, monkeypatch):
     """The native planner's binary is compiled into $ISMPC_CACHE_DIR/fmus/native-<hash of
-    fmus/native>/ and reused: a second build packs the same binary without compiling."""
-    from ismpc.fmus.fmi import native_build
-    from ismpc.fmus.fmi.build import build_fmu, fmu_cache_dir
+    fmus/native>/, and the packed FMU kept as $ISMPC_CACHE_DIR/fmus/planner-<hash of its inputs>.fmu:
+    a second build copies it, compiling and packing nothing; with other inputs (another hash) it
+    packs the same binary again without compiling."""
+    from ismpc.fmus.fmi import build, native_build
 
     monkeypatch.setenv("ISMPC_CACHE_DIR", str(tmp_path / "cache"))
-    first = build_fmu("planner", tmp_path / "a")
-    so = fmu_cache_dir() / f"native-{native_build.sources_hash()}" / "planner.so"
-    assert so.is_file()
+    first = build.build_fmu("planner", tmp_path / "a")
+    so = build.fmu_cache_dir() / f"native-{native_build.sources_hash()}" / "planner.so"
+    kept = build.fmu_cache_dir() / f"planner-{build.fmu_inputs_hash()}.fmu"
+    assert so.is_file() and kept.is_file() and first.read_bytes() == kept.read_bytes()
     monkeypatch.setattr(native_build, "build_binaries",
                         lambda *a, **k: pytest.fail("compiled again with the same sources"))
-    second = build_fmu("planner", tmp_path / "b")
-    with zipfile.ZipFile(first) as a, zipfile.ZipFile(second) as b:
+    packed = native_build.build_native_fmu
+    monkeypatch.setattr(native_build, "build_native_fmu",
+                        lambda *a, **k: pytest.fail("packed again from the same inputs"))
+    second = build.build_fmu("planner", tmp_path / "b")
+    assert second.read_bytes() == kept.read_bytes()
+    monkeypatch.setattr(native_build, "build_native_fmu", packed)
+    monkeypatch.setattr(build, "fmu_inputs_hash", lambda: "other")
+    third = build.build_fmu("planner", tmp_path / "c")
+    assert (build.fmu_cache_dir() / "planner-other.fmu").is_file()
+    with zipfile.ZipFile(first) as a, zipfile.ZipFile(third) as b:
         assert a.read("binaries/linux64/planner.so") == b.read("binaries/linux64/planner.so") == so.read_bytes()

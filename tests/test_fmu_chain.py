@@ -220,7 +220,7 @@ def test_planner_and_kinematics_run_in_libcosim_as_in_fmpy(fmu_dir):
         s.step(k * H_S, H_S)
         ref.append(s.get(q_names + ["com_error_m"]))
     s.close()
-    assert np.max(np.abs(got - np.array(ref))) <= 1e-9
+    assert np.max(np.abs(got - np.array(ref))) <= 1e-12     # the native kinematics: the same numbers
     assert np.all(got[:, -1] < 1e-3)       # the IK holds a 0.70 m CoM over the standing feet
 
 

@@ -7,9 +7,12 @@ fmpy.validation.validate_fmu with no problem.
 """
 from __future__ import annotations
 
+import hashlib
 import importlib
 import os
 import re
+import shutil
+import tempfile
 from pathlib import Path
 
 from ismpc.fmus.common.errors import ConfigError
@@ -47,17 +50,40 @@ def build_fmu(kind: str, out_dir: Path, cache: bool = True) -> Path:
 
 
 def _build_native(kind: str, out_dir: Path, cache: bool) -> Path:
-    """The native FMU: its binaries compiled once per source hash in the FMU cache folder
-    (in a temporary folder when cache is False or the cache folder is not writable)."""
+    """The native FMU: its binaries compiled once per source hash in the FMU cache folder, and
+    the packed FMU kept there per hash of everything it is made of (the C++ sources, the Python
+    that writes its modelDescription and resources, the robot descriptions), so that a run copies
+    it; in a temporary folder when cache is False or the cache folder is not writable."""
     from ismpc.fmus.fmi.native_build import build_native_fmu
 
+    dest = out_dir / f"{kind}.fmu"
     cache_dir = fmu_cache_dir() if cache else None
     if cache_dir is not None:
         try:
             cache_dir.mkdir(parents=True, exist_ok=True)
         except OSError:
             cache_dir = None
-    return build_native_fmu(kind, out_dir / f"{kind}.fmu", variable_table(kind), cache_dir)
+    if cache_dir is None:
+        return build_native_fmu(kind, dest, variable_table(kind), None)
+    kept = cache_dir / f"{kind}-{fmu_inputs_hash()}.fmu"
+    if not kept.is_file():
+        with tempfile.TemporaryDirectory(prefix=f".{kind}_", dir=cache_dir) as tmp:
+            os.replace(build_native_fmu(kind, Path(tmp) / f"{kind}.fmu", variable_table(kind), cache_dir),
+                       kept)   # atomic: parallel builds keep one
+    shutil.copyfile(kept, dest)
+    return dest
+
+
+def fmu_inputs_hash() -> str:
+    """A hash of what a packed FMU is made of: the files under fmus/ (the C++ sources, the
+    variable tables, the resources' writers and the cores they read the settings from) and
+    robots/ (the robot descriptions)."""
+    root = Path(__file__).resolve().parents[2]
+    digest = hashlib.sha256()
+    for folder in ("fmus", "robots"):
+        for f in sorted(p for p in (root / folder).rglob("*") if p.is_file() and "__pycache__" not in p.parts):
+            digest.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def build_fmus(out_dir: Path, kinds: tuple[str, ...] = KINDS, cache: bool = True) -> list[Path]:
