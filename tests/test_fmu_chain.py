@@ -163,6 +163,36 @@ def test_kinematics_fmu_gives_the_core_joint_targets(fmu_dir, mpc_run):
     assert len(lifted) > 30 and max(lifted) > 0.05
 
 
+@pytest.mark.parametrize("values, message", [
+    ({"robot": "atlas"}, "unknown robot 'atlas'; valid robots: hrp4, op3"),
+    ({"terrain": '{"patches": [{"x_m": [1, 0]}]}'}, "terrain.patches[0]"),
+    ({"swing_height_m": -0.1}, "swing_height_m"),
+    ({"flight_attitude_gain": 2.0}, "flight_attitude_gain"),
+])
+def test_a_bad_kinematics_parameter_is_an_fmi2_error_naming_it(fmu_dir, values, message):
+    s = FmpySlave(fmu_dir / "kinematics.fmu", values=values)
+    with pytest.raises(FMICallException, match="fmi2ExitInitializationMode failed with status 3"):
+        s.initialise()          # fmi2Error
+    assert any(status == 3 and message in m for status, m in s.messages), s.messages
+    with pytest.raises(FMICallException):
+        s.step(0.0, H_S)        # the instance stays in the error state
+    s.close()
+
+
+@pytest.mark.parametrize("values, step_s, message", [
+    ({}, 0.02, "must equal the control period delta_s = 0.01 s"),
+    ({"plan_count": 13}, 0.01, "plan_count = 13: it must be between 1 and 12"),
+])
+def test_a_failed_kinematics_step_is_an_fmi2_error_saying_why(fmu_dir, values, step_s, message):
+    s = FmpySlave(fmu_dir / "kinematics.fmu")
+    s.initialise()
+    s.set(values)
+    with pytest.raises(FMICallException, match="fmi2DoStep failed with status 3"):
+        s.step(0.0, step_s)
+    assert any(status == 3 and message in m for status, m in s.messages), s.messages
+    s.close()
+
+
 def test_kinematics_fmu_on_its_start_values_holds_the_standing_posture(fmu_dir):
     """Simulated standalone (no plan, no MPC connected), it steps without a discard and its joint
     targets stay the standing posture of its initialisation, the in-process reset's."""
