@@ -11,9 +11,6 @@ from ismpc.fmus.kinematics.controller import KinematicController, PhaseInfo
 from ismpc.fmus.kinematics.swing import FootPose
 from ismpc.robots import load_robot
 
-# the Python implementation's internals (its state): the twin of the C++ core
-pytestmark = pytest.mark.usefixtures("python_kinematics")
-
 # per robot: swing apex (m), step length (m), single support (s), double support (s)
 GAITS = {"hrp4": (0.06, 0.25, 0.7, 0.2), "op3": (0.03, 0.07, 0.5, 0.15)}
 
@@ -50,13 +47,17 @@ def _sole_error_m(kin_sole, pose):
     return float(np.linalg.norm(kin_sole.translation - np.array([pose.x_m, pose.y_m, pose.z_m])))
 
 
-@pytest.fixture(scope="module", params=sorted(GAITS))
+@pytest.fixture(scope="module", params=[(robot, core) for robot in sorted(GAITS) for core in ("native", "python")],
+                ids=lambda p: "-".join(p))
 def walked(request):
     """One walking step: the right foot swings while the CoM shifts over the left foot and forward;
-    the MPC adapts the landing footstep halfway through the swing."""
-    spec = load_robot(request.param)
-    apex_m, step_m, ss_s, ds_s = GAITS[request.param]
+    the MPC adapts the landing footstep halfway through the swing. On the C++ core (the default)
+    and on its Python twin."""
+    robot, core = request.param
+    spec = load_robot(robot)
+    apex_m, step_m, ss_s, ds_s = GAITS[robot]
     controller = KinematicController.from_robot(spec, swing_height_m=apex_m)
+    controller.use_native_core = core == "native"
     start = controller.reset()
     left, right = start.left_sole, start.right_sole
     com0 = controller.ik.kinematics(start.q, jacobians=False).com_m
@@ -137,7 +138,7 @@ def test_velocity_feedforward_realises_the_task_velocities(walked):
         com_velocity = (walked["com"](t + 1e-6) - walked["com"](t - 1e-6)) / 2e-6
         worst["com"] = max(worst["com"], np.linalg.norm(kin.com_jacobian @ out.v - com_velocity))
         worst["stance"] = max(worst["stance"], np.linalg.norm(kin.left_sole_jacobian @ out.v))
-        if not out.right_on_ground:
+        if not out.right_on_ground and controller.state is not None:   # the Python twin's swing
             swing = controller.state.feet["right"].swing
             if swing is not None and swing.touchdown_s > t:
                 sample = swing.sample(t)
