@@ -7,7 +7,6 @@ fmpy.validation.validate_fmu with no problem.
 """
 from __future__ import annotations
 
-import hashlib
 import importlib
 import os
 import re
@@ -78,12 +77,9 @@ def fmu_inputs_hash() -> str:
     """A hash of what a packed FMU is made of: the files under fmus/ (the C++ sources, the
     variable tables, the resources' writers and the cores they read the settings from) and
     robots/ (the robot descriptions)."""
-    root = Path(__file__).resolve().parents[2]
-    digest = hashlib.sha256()
-    for folder in ("fmus", "robots"):
-        for f in sorted(p for p in (root / folder).rglob("*") if p.is_file() and "__pycache__" not in p.parts):
-            digest.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes() + b"\0")
-    return digest.hexdigest()[:16]
+    from ismpc.fmus.fmi.native_build import files_hash
+
+    return files_hash(Path(__file__).resolve().parents[2], ("fmus", "robots"))
 
 
 def build_fmus(out_dir: Path, kinds: tuple[str, ...] = KINDS, cache: bool = True) -> list[Path]:

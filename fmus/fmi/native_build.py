@@ -70,12 +70,19 @@ def cmeel_include_dir() -> Path:
                       "pip install cmeel-eigen proxsuite")
 
 
+def files_hash(root: Path, folders: Iterable[str] = (".",)) -> str:
+    """A hash of every file under root/<folder> (its path relative to root and its bytes),
+    byte-code caches left out: a cache key."""
+    digest = hashlib.sha256()
+    for folder in folders:
+        for f in sorted(p for p in (root / folder).rglob("*") if p.is_file() and "__pycache__" not in p.parts):
+            digest.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
 def sources_hash() -> str:
     """A hash of every file under fmus/native: the binaries' cache key."""
-    digest = hashlib.sha256()
-    for f in sorted(p for p in NATIVE_DIR.rglob("*") if p.is_file()):
-        digest.update(str(f.relative_to(NATIVE_DIR)).encode() + b"\0" + f.read_bytes() + b"\0")
-    return digest.hexdigest()[:16]
+    return files_hash(NATIVE_DIR)
 
 
 def cmake_program() -> str | None:
