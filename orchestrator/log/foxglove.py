@@ -120,6 +120,8 @@ def relative_transforms(names: tuple[str, ...], positions: np.ndarray, quats: np
 class FoxgloveMirror:
     """Observer of a McapLog writing the Foxglove channels (module docstring) as the run goes."""
 
+    topics = frozenset({"/run/info", "/planner/plan", "/mpc/output", "/plant/state", "/events"})
+
     def __init__(self, urdf_text: str | None = None, link_frames: LinkFrames | None = None,
                  terrain_boxes: Iterable = (), foot_size_m: tuple[float, float] = (0.22, 0.12)):
         self.urdf_text = urdf_text

@@ -201,11 +201,17 @@ class McapLog:
         finally:
             self._release()
         if self._observers:
-            self._notify(topic, float(t_s), json.loads(data))
+            self._notify(topic, float(t_s), data)
 
-    def _notify(self, topic: str, t_s: float, message: dict) -> None:
-        """Hand a message, as a reader will see it (plain JSON values), to the observers."""
+    def _notify(self, topic: str, t_s: float, data: bytes) -> None:
+        """Hand a message, as a reader will see it (plain JSON values), to the observers of its topic."""
+        message = None
         for observer in list(self._observers):
+            topics = getattr(observer, "topics", None)
+            if topics is not None and topic not in topics:
+                continue
+            if message is None:
+                message = json.loads(data)
             try:
                 observer(self, topic, t_s, message)
             except Exception as exc:   # a derived channel must never cost the run its log
@@ -236,8 +242,9 @@ class McapLog:
 
     def observe(self, observer) -> None:
         """Call observer(log, topic, t_s, message) after each JSON message is written (message as
-        read back: plain JSON values); an observer that raises is dropped and an /events error
-        says so."""
+        read back: plain JSON values), on the topics of its `topics` attribute if it has one (a
+        collection of topic names; without it, every topic); an observer that raises is dropped
+        and an /events error says so."""
         self._observers.append(observer)
 
     def close(self) -> None:

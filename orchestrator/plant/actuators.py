@@ -43,7 +43,7 @@ class Actuators:
         """The servo force limit of each joint for the next physics step (see the module)."""
         w = np.asarray(velocities_radps, float)
         braking = np.asarray(applied_Nm, float) * w < 0.0
-        driving = self.stall_torque_Nm * np.clip(1.0 - np.abs(w) / self.no_load_speed_radps, 0.0, 1.0)
+        driving = self.stall_torque_Nm * np.maximum(1.0 - np.abs(w) / self.no_load_speed_radps, 0.0)
         limit = np.where(braking, self.stall_torque_Nm, driving) - self.friction_Nm
         return np.maximum(limit, _MIN_FORCE_N_M)
 

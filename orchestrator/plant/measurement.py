@@ -11,7 +11,8 @@ from ismpc.orchestrator.plant.world import World
 CONTACT_FORCE_MIN_N = 1e-6     # a foot is in contact when its normal forces sum above this
 
 # indices into a PyBullet contact point tuple
-_LINK_A, _BODY_B, _POS_ON_B, _NORMAL_FORCE = 3, 2, 6, 9
+_BODY_B, _LINK_A, _POS_ON_B, _NORMAL_ON_B, _NORMAL_FORCE = 2, 3, 6, 7, 9
+_FRICTION_1, _DIR_1, _FRICTION_2, _DIR_2 = 10, 11, 12, 13
 
 
 @dataclass(frozen=True)
@@ -84,21 +85,46 @@ def summarize_contacts(points, robot: RobotBody, world: World) -> ContactSummary
     return ContactSummary(force[left], force[right], zmp, non_foot, overhang)
 
 
-def foot_forces_N(points, robot: RobotBody, world: World) -> tuple[float, float, np.ndarray]:
-    """(left, right) sums of the ground's normal forces on the feet (N), and the sum of the
-    ground contact points weighted by their normal forces (N m, for the centre of pressure)."""
-    left, right = robot.foot_links["left"], robot.foot_links["right"]
+def scan_contacts(points, feet: tuple[int, int], world: World, wrench_sums: list[list[float]]):
+    """One pass over a physics step's getContactPoints(bodyA=robot) tuples.
+
+    Returns (left N, right N: the ground's normal forces on the feet; the sum of the ground
+    contact points weighted by their normal forces, N m, as three floats; a non-foot link touching
+    the ground or None; any overhang contact; a sole pressing on the ground with more than
+    CONTACT_FORCE_MIN_N), and adds each foot's force (3), normal force and weighted points to
+    wrench_sums[0] (left) and [1] (right) (sensors.FootWrenches.sums)."""
+    left, right = feet
+    ground, overhangs = world.ground_ids, world.overhang_ids
     f_left = f_right = 0.0
-    weighted = np.zeros(3)
+    wx = wy = wz = 0.0
+    non_foot, overhang, sole = None, False, False
     for pt in points:
-        if pt[_BODY_B] in world.ground_ids:
-            f_n = pt[_NORMAL_FORCE]
-            if pt[_LINK_A] == left:
+        body_b = pt[_BODY_B]
+        if body_b in overhangs:
+            overhang = True
+            continue
+        if body_b not in ground:
+            continue
+        f_n, link, p = pt[_NORMAL_FORCE], pt[_LINK_A], pt[_POS_ON_B]
+        if link == left or link == right:
+            if link == left:
                 f_left += f_n
-            elif pt[_LINK_A] == right:
+                s = wrench_sums[0]
+            else:
                 f_right += f_n
-            weighted += f_n * np.asarray(pt[_POS_ON_B])
-    return f_left, f_right, weighted
+                s = wrench_sums[1]
+            sole = sole or f_n > CONTACT_FORCE_MIN_N
+            f1, f2, n, d1, d2 = pt[_FRICTION_1], pt[_FRICTION_2], pt[_NORMAL_ON_B], pt[_DIR_1], pt[_DIR_2]
+            for a in range(3):
+                s[a] += f_n * n[a] + f1 * d1[a] + f2 * d2[a]
+                s[4 + a] += f_n * p[a]
+            s[3] += f_n
+        elif non_foot is None:
+            non_foot = link
+        wx += f_n * p[0]
+        wy += f_n * p[1]
+        wz += f_n * p[2]
+    return f_left, f_right, (wx, wy, wz), non_foot, overhang, sole
 
 
 @dataclass
@@ -109,36 +135,25 @@ class PeriodContacts:
     steps: int = 0
     left_N: float = 0.0
     right_N: float = 0.0
-    weighted_Nm: np.ndarray = None
+    weighted_x_Nm: float = 0.0
+    weighted_y_Nm: float = 0.0
+    weighted_z_Nm: float = 0.0
 
-    def add(self, left_N: float, right_N: float, weighted_Nm: np.ndarray) -> None:
+    def add(self, left_N: float, right_N: float, weighted_Nm) -> None:
+        """One physics step's normal forces (N) and force-weighted contact points (3, N m)."""
         self.steps += 1
         self.left_N += left_N
         self.right_N += right_N
-        self.weighted_Nm = weighted_Nm if self.weighted_Nm is None else self.weighted_Nm + weighted_Nm
+        self.weighted_x_Nm += weighted_Nm[0]
+        self.weighted_y_Nm += weighted_Nm[1]
+        self.weighted_z_Nm += weighted_Nm[2]
 
     def means(self) -> tuple[float, float, np.ndarray]:
         """(left N, right N, centre of pressure m: NaN without force) averaged over the steps."""
         total = self.left_N + self.right_N
-        cop = self.weighted_Nm / total if total > CONTACT_FORCE_MIN_N else np.full(3, np.nan)
+        weighted = np.array([self.weighted_x_Nm, self.weighted_y_Nm, self.weighted_z_Nm])
+        cop = weighted / total if total > CONTACT_FORCE_MIN_N else np.full(3, np.nan)
         return self.left_N / self.steps, self.right_N / self.steps, cop
-
-
-def events_only(points, robot: RobotBody, world: World) -> tuple[int | None, bool, bool]:
-    """(a non-foot link touching the ground or None, any overhang contact, a sole pressing on the
-    ground with more than CONTACT_FORCE_MIN_N): the per-substep check."""
-    feet = set(robot.foot_links.values())
-    non_foot, overhang, sole = None, False, False
-    for pt in points:
-        body_b = pt[_BODY_B]
-        if body_b in world.overhang_ids:
-            overhang = True
-        elif body_b in world.ground_ids:
-            if pt[_LINK_A] in feet:
-                sole = sole or pt[_NORMAL_FORCE] > CONTACT_FORCE_MIN_N
-            elif non_foot is None:
-                non_foot = pt[_LINK_A]
-    return non_foot, overhang, sole
 
 
 def frozen(values) -> np.ndarray:

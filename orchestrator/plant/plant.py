@@ -21,8 +21,8 @@ from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.common.terrain import Terrain
 from ismpc.fmus.mpc.params import GRAVITY_MPS2
 from ismpc.robots import RobotSpec
-from ismpc.orchestrator.plant.measurement import (CONTACT_FORCE_MIN_N, Measurement, PeriodContacts, events_only,
-                                                 foot_forces_N, frozen, summarize_contacts)
+from ismpc.orchestrator.plant.measurement import (CONTACT_FORCE_MIN_N, Measurement, PeriodContacts, frozen,
+                                                 scan_contacts, summarize_contacts)
 from ismpc.orchestrator.plant.sensors import FootWrenches
 from ismpc.orchestrator.plant.stats import PlantStats
 from ismpc.orchestrator.plant.robot import RobotBody, base_pose, load_body, place_at_base_pose, place_standing, whole_body_com
@@ -104,6 +104,8 @@ class PybulletPlant:
         self._targets = dict(self.spec.initial_posture_rad)
         self._moving = False
         self._forces_Nm = np.array(self.body.efforts_Nm, float)   # servo force limits, N m
+        n_joints = len(self.spec.joint_names)
+        self._gains = ([self.position_gain] * n_joints, [self.velocity_gain] * n_joints)
         n = len(self.spec.joint_names)
         self._joint_v, self._joint_tau = np.zeros(n), np.zeros(n)   # after the last physics step
         self.stats = PlantStats(self.spec.joint_names, self.body.actuators, self.body.efforts_Nm)
@@ -132,13 +134,12 @@ class PybulletPlant:
     def _send_targets(self, positions_rad=None, velocities_radps=None) -> None:
         names = self.spec.joint_names
         n = len(names)
-        positions = [self._targets[j] for j in names] if positions_rad is None else list(positions_rad)
-        velocities = [0.0] * n if velocities_radps is None else list(velocities_radps)
+        positions = [self._targets[j] for j in names] if positions_rad is None else positions_rad.tolist()
+        velocities = [0.0] * n if velocities_radps is None else velocities_radps.tolist()
         self.client.setJointMotorControlArray(
             self.body.body_id, self.body.indices, pybullet.POSITION_CONTROL,
             targetPositions=positions, targetVelocities=velocities,
-            forces=list(self._forces_Nm), positionGains=[self.position_gain] * n,
-            velocityGains=[self.velocity_gain] * n)
+            forces=self._forces_Nm.tolist(), positionGains=self._gains[0], velocityGains=self._gains[1])
 
     def apply_push(self, force_N, duration_s: float) -> None:
         """Apply force_N (world frame, N) at the base's CoM during the next duration_s of physics."""
@@ -189,7 +190,8 @@ class PybulletPlant:
         step_simulation, contact_points = c.stepSimulation, c.getContactPoints   # bound once: hot loop
         drives, indices, stats = body.actuators, body.indices, self.stats
         period = PeriodContacts()
-        wrenches = FootWrenches(body.foot_links, self.world.ground_ids)
+        wrenches = FootWrenches(body.foot_links)
+        feet, world = wrenches.feet, self.world
         for i in range(n_steps):
             if drives is not None:   # the torque-speed envelope for this physics step
                 self._forces_Nm = drives.force_limits_Nm(self._joint_v, self._joint_tau)
@@ -209,12 +211,11 @@ class PybulletPlant:
             self._joint_v = np.array([st[1] for st in states])
             self._joint_tau = np.array([st[3] for st in states])
             stats.joint(self._joint_v, self._joint_tau)
-            points = contact_points(bodyA=body.body_id)
-            f_left, f_right, weighted = foot_forces_N(points, body, self.world)
+            f_left, f_right, weighted, link, overhang, sole = scan_contacts(
+                contact_points(bodyA=body.body_id), feet, world, wrenches.sums)
+            wrenches.steps += 1
             stats.contact(f_left, f_right, planned_contact, running_support)
             period.add(f_left, f_right, weighted)
-            wrenches.add(points)
-            link, overhang, sole = events_only(points, body, self.world)
             self._overhang |= overhang
             self._sole_contact |= sole
             if link is not None:

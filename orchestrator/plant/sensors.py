@@ -37,40 +37,27 @@ import numpy as np
 from ismpc.fmus.common.constants import GRAVITY_MPS2
 from ismpc.fmus.common.errors import ConfigError
 from ismpc.fmus.estimator.readings import SensorReadings
-from ismpc.orchestrator.plant.measurement import CONTACT_FORCE_MIN_N, frozen
+from ismpc.orchestrator.plant.measurement import CONTACT_FORCE_MIN_N, frozen, scan_contacts
 
 SIDES = ("left", "right")
 NOISE_STD = {"encoder_rad": 1e-4, "encoder_radps": 0.01, "orientation_rad": 0.002,
              "gyro_radps": 0.005, "accelerometer_mps2": 0.05, "force_N": 2.0, "cop_m": 0.002}
-
-# indices into a PyBullet contact point tuple
-_BODY_B, _LINK_A, _POS_ON_B, _NORMAL_ON_B, _NORMAL_FORCE = 2, 3, 6, 7, 9
-_FRICTION_1, _DIR_1, _FRICTION_2, _DIR_2 = 10, 11, 12, 13
 
 
 class FootWrenches:
     """The ground's contact forces on each foot summed over the physics steps of a control period
     (world frame): force (3), normal force and the contact points weighted by the normal force."""
 
-    def __init__(self, foot_links: dict[str, int], ground_ids) -> None:
-        self._side = {link: i for i, link in enumerate(foot_links[s] for s in SIDES)}
-        self._ground = set(ground_ids)
+    def __init__(self, foot_links: dict[str, int]) -> None:
+        self.feet = tuple(foot_links[s] for s in SIDES)
         self.steps = 0
         self.sums = [[0.0] * 7 for _ in SIDES]   # fx, fy, fz, f_normal, weighted x, y, z
 
-    def add(self, points) -> None:
-        """One physics step's getContactPoints(bodyA=robot) tuples."""
+    def add(self, points, world) -> None:
+        """One physics step's getContactPoints(bodyA=robot) tuples (the plant adds its own with
+        measurement.scan_contacts, which also gives the step's events)."""
         self.steps += 1
-        for pt in points:
-            i = self._side.get(pt[_LINK_A])
-            if i is None or pt[_BODY_B] not in self._ground:
-                continue
-            s, fn, f1, f2 = self.sums[i], pt[_NORMAL_FORCE], pt[_FRICTION_1], pt[_FRICTION_2]
-            n, d1, d2, p = pt[_NORMAL_ON_B], pt[_DIR_1], pt[_DIR_2], pt[_POS_ON_B]
-            for a in range(3):
-                s[a] += fn * n[a] + f1 * d1[a] + f2 * d2[a]
-                s[4 + a] += fn * p[a]
-            s[3] += fn
+        scan_contacts(points, self.feet, world, self.sums)
 
     def means(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """(mean force N, centre of pressure m: NaN without force) of a foot, world frame."""
@@ -92,8 +79,8 @@ def read_sensors(plant, measurement, previous_velocity_mps: np.ndarray | None,
     names = plant.spec.joint_names
     wrenches = plant.foot_wrenches
     if wrenches is None:   # before any step: the instant's contacts
-        wrenches = FootWrenches(plant.body.foot_links, plant.world.ground_ids)
-        wrenches.add(plant.client.getContactPoints(bodyA=plant.body.body_id))
+        wrenches = FootWrenches(plant.body.foot_links)
+        wrenches.add(plant.client.getContactPoints(bodyA=plant.body.body_id), plant.world)
     ft = {}
     for side in SIDES:
         frame = plant.spec.left_sole_frame if side == "left" else plant.spec.right_sole_frame

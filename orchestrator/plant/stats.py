@@ -35,12 +35,16 @@ class PlantStats:
     def joint(self, velocities_radps: np.ndarray, torques_Nm: np.ndarray) -> None:
         speed = np.abs(velocities_radps) / self.speed_limit
         torque = np.abs(torques_Nm) / self.stall_Nm
-        power = np.where(velocities_radps * torques_Nm > 0.0, velocities_radps * torques_Nm, 0.0)
-        for name, values in (("peak_speed_ratio", speed), ("peak_torque_ratio", torque),
-                             ("peak_power_W", power)):
-            i = int(np.argmax(values))
-            if values[i] > getattr(self, name)[0]:
-                setattr(self, name, (float(values[i]), self.joints[i]))
+        power = velocities_radps * torques_Nm      # driving power: where it is > 0
+        if speed.max() > self.peak_speed_ratio[0]:
+            i = int(speed.argmax())
+            self.peak_speed_ratio = (float(speed[i]), self.joints[i])
+        if torque.max() > self.peak_torque_ratio[0]:
+            i = int(torque.argmax())
+            self.peak_torque_ratio = (float(torque[i]), self.joints[i])
+        if power.max() > self.peak_power_W[0]:
+            i = int(power.argmax())
+            self.peak_power_W = (float(power[i]), self.joints[i])
 
     def contact(self, left_N: float, right_N: float, planned: tuple[bool, bool] | None,
                 running: bool = False) -> None:
