@@ -10,9 +10,6 @@
 // kinematic trees, sole frames, joints and foot sizes come from resources/estimator_robots.json,
 // which the build writes from the robot descriptions (the Python Pinocchio models of their
 // URDFs, ismpc/fmus/estimator/model_data.py); terrain is JSON text (empty: flat ground).
-#include <cmath>
-#include <cstdio>
-#include <map>
 #include <optional>
 
 #include "ismpc/estimator/estimator.hpp"
@@ -82,9 +79,7 @@ namespace {
 class EstimatorSlave final : public Slave {
  public:
   EstimatorSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging, std::string resources)
-      : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {
-    for (const auto& v : model_info().variables) refs_[v.name] = ref(v.name);
-  }
+      : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {}
 
  protected:
   void initialise(double) override {
@@ -94,83 +89,74 @@ class EstimatorSlave final : public Slave {
   }
 
   void step(double, double h) override {
-    const double delta = estimator_->period_s();
-    if (std::abs(h - delta) > 1e-9 * delta) {
-      char text[160];
-      std::snprintf(text, sizeof text, "the communication step %.12g s must equal the control period delta_s = %.12g s",
-                    h, delta);
-      throw ConfigError(text);
-    }
+    if (auto e = communication_step_error(h, estimator_->period_s(), "the control period delta_s")) throw ConfigError(*e);
     write_outputs(estimator_->update(readings()));
   }
 
  private:
-  std::size_t r(const std::string& name) const { return refs_.at(name); }
-
   Eigen::Vector3d vector3(const std::string& prefix, const std::string& suffix) const {
-    return {real(r(prefix + "x" + suffix)), real(r(prefix + "y" + suffix)), real(r(prefix + "z" + suffix))};
+    return {real(ref(prefix + "x" + suffix)), real(ref(prefix + "y" + suffix)), real(ref(prefix + "z" + suffix))};
   }
 
   StateEstimator make_estimator() {
     const json::Value robots = json::Value::parse(read_resource("estimator_robots.json"));
-    const std::string& robot = string(r("robot"));
+    const std::string& robot = string(ref("robot"));
     const json::Value* entry = &robot_entry(robots, robot, "estimator_robots.json");
     const std::string where = "estimator_robots.json " + robot;
     std::vector<std::string> joints;
     for (const json::Value& j : member(*entry, "joint_names", where).array(where)) joints.push_back(j.string(where));
     joint_count_ = joints.size();
-    const double length = real(r("foot_length_m")), width = real(r("foot_width_m"));
+    const double length = real(ref("foot_length_m")), width = real(ref("foot_width_m"));
     LegKinematics legs(RobotModel(model_of(*entry, where)), member(*entry, "left_sole_frame", where).string(where),
                        member(*entry, "right_sole_frame", where).string(where), joints,
                        length > 0 ? length : member(*entry, "foot_length_m", where).number(where),
                        width > 0 ? width : member(*entry, "foot_width_m", where).number(where),
-                       terrain_from_json(string(r("terrain"))));
-    const std::string& horizontal = string(r("horizontal"));
+                       terrain_from_json(string(ref("terrain"))));
+    const std::string& horizontal = string(ref("horizontal"));
     if (!horizontal.empty() && horizontal != "force" && horizontal != "pendulum")
       throw ConfigError("horizontal must be one of ['force', 'pendulum'] or empty, got '" + horizontal + "'");
-    return StateEstimator(std::move(legs), real(r("delta_s")), real(r("force_noise_std_N")),
+    return StateEstimator(std::move(legs), real(ref("delta_s")), real(ref("force_noise_std_N")),
                           horizontal_model_of(horizontal.empty() ? "force" : horizontal));
   }
 
   SensorReadings readings() const {
     SensorReadings s;
-    s.t_s = real(r("readings_t_s"));
+    s.t_s = real(ref("readings_t_s"));
     s.joint_positions_rad.resize(static_cast<Eigen::Index>(joint_count_));
     for (std::size_t i = 0; i < joint_count_; ++i)
-      s.joint_positions_rad[static_cast<Eigen::Index>(i)] = real(r("q_meas[" + std::to_string(i) + "]"));
-    for (int k = 0; k < 4; ++k) s.imu_orientation_quat_xyzw[k] = real(r(std::string("imu_quat_") + kQuat[k]));
+      s.joint_positions_rad[static_cast<Eigen::Index>(i)] = real(ref("q_meas[" + std::to_string(i) + "]"));
+    for (int k = 0; k < 4; ++k) s.imu_orientation_quat_xyzw[k] = real(ref(std::string("imu_quat_") + kQuat[k]));
     for (int side = 0; side < 2; ++side) {
       const std::string name = kSides[side];
       s.force_N[side] = vector3(name + "_force_", "_N");
-      s.cop_m[side] = {real(r(name + "_cop_x_m")), real(r(name + "_cop_y_m"))};
+      s.cop_m[side] = {real(ref(name + "_cop_x_m")), real(ref(name + "_cop_y_m"))};
     }
     return s;
   }
 
   void write_vector(const std::string& prefix, const std::string& suffix, const Eigen::VectorXd& v,
                     const char* const* names) {
-    for (Eigen::Index k = 0; k < v.size(); ++k) set_output(r(prefix + names[k] + suffix), v[k]);
+    for (Eigen::Index k = 0; k < v.size(); ++k) set_output(ref(prefix + names[k] + suffix), v[k]);
   }
 
   void write_outputs(const Estimate& e) {
-    set_output(r("estimate_t_s"), e.t_s);
+    set_output(ref("estimate_t_s"), e.t_s);
     write_vector("com_position_", "_m", e.com_position_m, kAxes);
     write_vector("com_velocity_", "_mps", e.com_velocity_mps, kAxes);
     write_vector("kinematic_com_", "_m", e.kinematic_com_m, kAxes);
     write_vector("zmp_", "_m", e.zmp_m, kAxes);
     write_vector("base_position_", "_m", e.base_position_m, kAxes);
     write_vector("base_quat_", "", e.base_orientation_quat_xyzw, kQuat);
-    set_output(r("sole_contact"), e.sole_contact ? 1.0 : 0.0);
+    set_output(ref("sole_contact"), e.sole_contact ? 1.0 : 0.0);
     for (int side = 0; side < 2; ++side) {
       const std::string name = kSides[side];
-      set_output(r(name + "_contact"), e.contact[side] ? 1.0 : 0.0);
-      set_output(r(name + "_sole_yaw_rad"), e.sole_yaw_rad[side]);
+      set_output(ref(name + "_contact"), e.contact[side] ? 1.0 : 0.0);
+      set_output(ref(name + "_sole_yaw_rad"), e.sole_yaw_rad[side]);
       write_vector(name + "_sole_", "_m", e.sole_position_m[side], kAxes);
-      set_output(r(name + "_placed_base"), e.stance[side] ? 1.0 : 0.0);
+      set_output(ref(name + "_placed_base"), e.stance[side] ? 1.0 : 0.0);
     }
   }
 
-  std::map<std::string, std::size_t> refs_;
   std::size_t joint_count_ = 0;
   std::optional<StateEstimator> estimator_;
 };

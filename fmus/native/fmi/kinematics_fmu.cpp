@@ -13,9 +13,6 @@
 // which the build writes from the robot descriptions; terrain is JSON text (empty: no riser
 // clearance, feet flat before a step down).
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <map>
 #include <tuple>
 #include <optional>
 #include <string>
@@ -150,7 +147,6 @@ class KinematicsSlave final : public Slave {
  public:
   KinematicsSlave(std::string name, const fmi2CallbackFunctions* callbacks, bool logging, std::string resources)
       : Slave(std::move(name), callbacks, logging, std::move(resources), model_info()) {
-    for (const auto& v : model_info().variables) refs_[v.name] = ref(v.name);  // resolved once
     plan_count_ = ref("plan_count");
     plan0_ = ref("plan[0].x_m");
     q0_ = ref("q[0]");
@@ -163,41 +159,32 @@ class KinematicsSlave final : public Slave {
     controller_.emplace(make_controller());
     ResetOptions start;
     std::tie(start.left_sole, start.right_sole) = start_soles();
-    if (boolean(r("use_start_pose"))) start.com_position_m = vector3("start_com_", "_m");
+    if (boolean(ref("use_start_pose"))) start.com_position_m = vector3("start_com_", "_m");
     start.t_s = start_s;
     write_outputs(controller_->reset(start));
   }
 
   void step(double t, double h) override {
     const double delta = controller_->delta_s();
-    if (std::abs(h - delta) > 1e-9 * delta) {
-      char text[160];
-      std::snprintf(text, sizeof text, "the communication step %.12g s must equal the control period delta_s = %.12g s",
-                    h, delta);
-      throw ConfigError(text);
-    }
+    if (auto e = communication_step_error(h, delta, "the control period delta_s")) throw ConfigError(*e);
     const int count = integer(plan_count_);
     if (count == 0) return;  // no plan connected: hold the posture (standing, after the initialisation)
     const Plan plan = decode_plan(count, values_from(plan0_));
     // the time the in-process plant gives the controller, round(t + delta, 9), to the bit
-    char text[64];
-    std::snprintf(text, sizeof text, "%.9f", (std::nearbyint(t / delta) + 1.0) * delta);
-    const double t_s = std::strtod(text, nullptr);
+    const double t_s = rounded_time_s((std::nearbyint(t / delta) + 1.0) * delta);
     const Eigen::Vector3d com_m = vector3("com_ref_", "_m"), com_mps = vector3("com_ref_v", "_mps");
     write_outputs(controller_->step(t_s, com_m, com_mps, plan, next_footstep(), phase_info(),
                                     support_feedback(com_m, com_mps, delta)));
   }
 
  private:
-  std::size_t r(const std::string& name) const { return refs_.at(name); }
-
   Eigen::Vector3d vector3(const std::string& prefix, const std::string& suffix) const {
-    return {real(r(prefix + "x" + suffix)), real(r(prefix + "y" + suffix)), real(r(prefix + "z" + suffix))};
+    return {real(ref(prefix + "x" + suffix)), real(ref(prefix + "y" + suffix)), real(ref(prefix + "z" + suffix))};
   }
 
   KinematicController make_controller() {
     const json::Value robots = json::Value::parse(read_resource("kinematics_robots.json"));
-    const std::string& name = string(r("robot"));
+    const std::string& name = string(ref("robot"));
     const json::Value& entry = robot_entry(robots, name, "kinematics_robots.json");
     const std::string where = "kinematics_robots.json " + name;
     KinematicRobot robot;
@@ -211,11 +198,11 @@ class KinematicsSlave final : public Slave {
     robot.torso_frame = member(entry, "torso_frame", where).string(where);
 
     KinematicParams p = params_of(member(entry, "params", where), where + ".params");
-    if (real(r("delta_s")) > 0) p.delta_s = real(r("delta_s"));
-    p.swing_height_m = real(r("swing_height_m"));
-    p.iterations_per_tick = integer(r("iterations_per_tick"));
-    p.flight_attitude_gain = real(r("flight_attitude_gain"));
-    const std::string& terrain = string(r("terrain"));
+    if (real(ref("delta_s")) > 0) p.delta_s = real(ref("delta_s"));
+    p.swing_height_m = real(ref("swing_height_m"));
+    p.iterations_per_tick = integer(ref("iterations_per_tick"));
+    p.flight_attitude_gain = real(ref("flight_attitude_gain"));
+    const std::string& terrain = string(ref("terrain"));
     if (terrain.find_first_not_of(" \t\r\n") != std::string::npos) {
       // with the terrain: swing feet pass its risers, the rear foot lifts its heel before a step down
       SoleClearanceParams clearance;
@@ -242,17 +229,17 @@ class KinematicsSlave final : public Slave {
   }
 
   std::pair<FootPose, FootPose> start_soles() {
-    if (boolean(r("use_start_pose"))) {
+    if (boolean(ref("use_start_pose"))) {
       FootPose sole[2];
       for (int side = 0; side < 2; ++side) {
         double* fields[] = {&sole[side].x_m, &sole[side].y_m, &sole[side].z_m, &sole[side].yaw_rad,
                             &sole[side].slope_rad};
         for (int k = 0; k < 5; ++k)
-          *fields[k] = real(r(std::string("start_") + kSides[side] + "_sole_" + kPoseFields[k]));
+          *fields[k] = real(ref(std::string("start_") + kSides[side] + "_sole_" + kPoseFields[k]));
       }
       return {sole[0], sole[1]};
     }
-    const double yaw = real(r("start_yaw_rad")), x0 = real(r("start_x_m")), y0 = real(r("start_y_m"));
+    const double yaw = real(ref("start_yaw_rad")), x0 = real(ref("start_x_m")), y0 = real(ref("start_y_m"));
     const double c = std::cos(yaw), s = std::sin(yaw);
     auto moved = [&](const FootPose& f) {
       return FootPose{x0 + c * f.x_m - s * f.y_m, y0 + s * f.x_m + c * f.y_m, f.z_m, f.yaw_rad + yaw, f.slope_rad};
@@ -262,24 +249,24 @@ class KinematicsSlave final : public Slave {
   }
 
   std::optional<FootPose> next_footstep() const {
-    if (!boolean(r("use_next_footstep"))) return std::nullopt;
-    const int j = std::min(std::max(integer(r("next_footstep_index")), 0), kPlanSize - 1);
-    return FootPose{real(r("next_footstep_x_m")), real(r("next_footstep_y_m")), real(r("next_footstep_z_m")),
-                    real(r("next_footstep_yaw_rad")), values_from(plan0_)[j * kPlanFieldCount + kSlopeField]};
+    if (!boolean(ref("use_next_footstep"))) return std::nullopt;
+    const int j = std::min(std::max(integer(ref("next_footstep_index")), 0), kPlanSize - 1);
+    return FootPose{real(ref("next_footstep_x_m")), real(ref("next_footstep_y_m")), real(ref("next_footstep_z_m")),
+                    real(ref("next_footstep_yaw_rad")), values_from(plan0_)[j * kPlanFieldCount + kSlopeField]};
   }
 
   PhaseInfo phase_info() const {
-    const int phase = ((integer(r("phase")) % 3) + 3) % 3, side = ((integer(r("support_side")) % 4) + 4) % 4;
-    return PhaseInfo{static_cast<GaitPhase>(phase), static_cast<Support>(side), real(r("phase_time_left_s"))};
+    const int phase = ((integer(ref("phase")) % 3) + 3) % 3, side = ((integer(ref("support_side")) % 4) + 4) % 4;
+    return PhaseInfo{static_cast<GaitPhase>(phase), static_cast<Support>(side), real(ref("phase_time_left_s"))};
   }
 
   // The plant's measurement and the MPC's ZMP and CoM at t (its reference at t + delta less
   // delta times its velocity), for the running stabiliser and the heading correction.
   std::optional<SupportFeedback> support_feedback(const Eigen::Vector3d& com_m, const Eigen::Vector3d& com_mps,
                                                   double delta) const {
-    if (!boolean(r("use_support_feedback"))) return std::nullopt;
+    if (!boolean(ref("use_support_feedback"))) return std::nullopt;
     auto xy0 = [&](const std::string& prefix) {
-      return Eigen::Vector3d(real(r(prefix + "x_m")), real(r(prefix + "y_m")), 0.0);
+      return Eigen::Vector3d(real(ref(prefix + "x_m")), real(ref(prefix + "y_m")), 0.0);
     };
     SupportFeedback f;
     f.com_position_m = xy0("measured_com_");
@@ -288,15 +275,15 @@ class KinematicsSlave final : public Slave {
     f.com_ref_position_m = com_m - delta * com_mps;
     for (int side = 0; side < 2; ++side) {
       const std::string prefix = std::string("measured_") + kSides[side] + "_sole_";
-      f.sole_yaw_rad[static_cast<std::size_t>(side)] = real(r(prefix + "yaw_rad"));
-      f.sole_position_m[static_cast<std::size_t>(side)] = {real(r(prefix + "x_m")), real(r(prefix + "y_m"))};
+      f.sole_yaw_rad[static_cast<std::size_t>(side)] = real(ref(prefix + "yaw_rad"));
+      f.sole_position_m[static_cast<std::size_t>(side)] = {real(ref(prefix + "x_m")), real(ref(prefix + "y_m"))};
     }
-    f.base_pitch_rad = real(r("measured_base_pitch_rad"));
+    f.base_pitch_rad = real(ref("measured_base_pitch_rad"));
     return f;
   }
 
   void write_outputs(const ControllerOutput& out) {
-    set_output(r("joint_count"), static_cast<double>(output_joint_.size()));
+    set_output(ref("joint_count"), static_cast<double>(output_joint_.size()));
     for (std::size_t i = 0; i < static_cast<std::size_t>(kJoints); ++i) {
       const bool valid = i < output_joint_.size();
       set_output(q0_ + i, valid ? out.joint_positions_rad[output_joint_[i]] : 0.0);
@@ -305,20 +292,19 @@ class KinematicsSlave final : public Slave {
     const FootPose* soles[] = {&out.left_sole, &out.right_sole};
     for (int side = 0; side < 2; ++side) {
       const std::string prefix = std::string(kSides[side]) + "_sole_";
-      set_output(r(prefix + "x_m"), soles[side]->x_m);
-      set_output(r(prefix + "y_m"), soles[side]->y_m);
-      set_output(r(prefix + "z_m"), soles[side]->z_m);
+      set_output(ref(prefix + "x_m"), soles[side]->x_m);
+      set_output(ref(prefix + "y_m"), soles[side]->y_m);
+      set_output(ref(prefix + "z_m"), soles[side]->z_m);
     }
-    set_output(r("left_on_ground"), out.left_on_ground ? 1.0 : 0.0);
-    set_output(r("right_on_ground"), out.right_on_ground ? 1.0 : 0.0);
-    set_output(r("com_error_m"), out.errors.com_m);
-    set_output(r("foot_error_m"), std::max(out.errors.left_sole_m, out.errors.right_sole_m));
-    set_output(r("rotation_error_rad"), out.errors.max_rotation_rad());
-    set_output(r("ik_iterations"), out.ik_iterations);
-    set_output(r("phase_agrees"), out.phase_agrees ? 1.0 : 0.0);
+    set_output(ref("left_on_ground"), out.left_on_ground ? 1.0 : 0.0);
+    set_output(ref("right_on_ground"), out.right_on_ground ? 1.0 : 0.0);
+    set_output(ref("com_error_m"), out.errors.com_m);
+    set_output(ref("foot_error_m"), std::max(out.errors.left_sole_m, out.errors.right_sole_m));
+    set_output(ref("rotation_error_rad"), out.errors.max_rotation_rad());
+    set_output(ref("ik_iterations"), out.ik_iterations);
+    set_output(ref("phase_agrees"), out.phase_agrees ? 1.0 : 0.0);
   }
 
-  std::map<std::string, std::size_t> refs_;
   std::size_t plan_count_ = 0, plan0_ = 0, q0_ = 0, qd0_ = 0;
   std::vector<Eigen::Index> output_joint_;  // q[i]'s index in the controller's joint vectors
   std::optional<KinematicController> controller_;

@@ -10,7 +10,6 @@
 // height come from resources/mpc_defaults.json, which the build writes from the robot
 // descriptions.
 #include <cmath>
-#include <cstdio>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -165,17 +164,11 @@ class MpcSlave final : public Slave {
 
   void step(double t, double h) override {
     const double delta = mpc_->params().delta_s;
-    if (std::abs(h - delta) > 1e-9 * delta) {
-      char text[160];
-      std::snprintf(text, sizeof text, "the communication step %.12g s must equal the MPC sampling time delta_s = %.12g s", h, delta);
-      throw ConfigError(text);
-    }
+    if (auto e = communication_step_error(h, delta, "the MPC sampling time delta_s")) throw ConfigError(*e);
     const double tick = std::nearbyint(t / delta);
     if (boolean(use_measured_state_) || !com_) com_ = measured_com();
     // the runner's tick time round(k delta, 9) to the bit
-    char text[64];
-    std::snprintf(text, sizeof text, "%.9f", tick * delta);
-    const double t_s = std::strtod(text, nullptr);
+    const double t_s = rounded_time_s(tick * delta);
     const int count = integer(plan_count_);
     std::vector<double> plan_values(static_cast<std::size_t>(kPlanSize * kPlanFieldCount), 0.0);
     std::optional<Plan> plan;

@@ -2,6 +2,7 @@
 
 #include "ismpc/common/plan.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -32,6 +33,9 @@ Slave::Slave(std::string instance_name, const fmi2CallbackFunctions* callbacks, 
       logging_on_(logging_on),
       resources_dir_(std::move(resources_dir)),
       info_(info) {
+  refs_.reserve(info_.variables.size());
+  // emplace keeps the first of equal names, as the search along the table did
+  for (std::size_t i = 0; i < info_.variables.size(); ++i) refs_.emplace(info_.variables[i].name, i);
   load_start_values();
 }
 
@@ -68,9 +72,9 @@ std::string Slave::read_resource(const std::string& name) const {
 }
 
 std::size_t Slave::ref(const std::string& name) const {
-  for (std::size_t i = 0; i < info_.variables.size(); ++i)
-    if (info_.variables[i].name == name) return i;
-  throw std::logic_error("no FMI variable " + name);
+  const auto it = refs_.find(name);
+  if (it == refs_.end()) throw std::logic_error("no FMI variable " + name);
+  return it->second;
 }
 
 fmi2Status Slave::setup_experiment(double start_s) {
@@ -190,6 +194,20 @@ fmi2Status Slave::set(const fmi2ValueReference* vr, std::size_t n, const fmi2Str
   if (fmi2Status s = check_refs(vr, n, Type::string, true); s != fmi2OK) return s;
   for (std::size_t k = 0; k < n; ++k) strings_[vr[k]] = in[k] == nullptr ? "" : in[k];
   return fmi2OK;
+}
+
+std::optional<std::string> communication_step_error(double h_s, double delta_s, const std::string& period) {
+  if (!(std::abs(h_s - delta_s) > 1e-9 * delta_s)) return std::nullopt;
+  char h_text[32], delta_text[32];
+  std::snprintf(h_text, sizeof h_text, "%.12g", h_s);
+  std::snprintf(delta_text, sizeof delta_text, "%.12g", delta_s);
+  return std::string("the communication step ") + h_text + " s must equal " + period + " = " + delta_text + " s";
+}
+
+double rounded_time_s(double t_s) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.9f", t_s);
+  return std::strtod(text, nullptr);
 }
 
 std::string path_of_uri(const std::string& uri) {

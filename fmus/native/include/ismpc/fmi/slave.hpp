@@ -8,8 +8,10 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -65,7 +67,8 @@ class Slave {
   // Advance from t_s to t_s + h_s and compute the outputs there (may throw).
   virtual void step(double t_s, double h_s) = 0;
 
-  // Values by name (the subclass resolves names once, in its constructor).
+  // The value reference of a variable by name (std::logic_error when the table has none); a
+  // subclass may resolve names once, in its constructor, or look them up as it goes.
   std::size_t ref(const std::string& name) const;
   double real(std::size_t vr) const { return reals_[vr]; }
   int integer(std::size_t vr) const { return static_cast<int>(reals_[vr]); }
@@ -91,6 +94,7 @@ class Slave {
   bool logging_on_;
   std::string resources_dir_;
   const ModelInfo& info_;
+  std::unordered_map<std::string, std::size_t> refs_;  // value reference by name, from info_
   std::vector<double> reals_;        // Real, Integer and Boolean values by value reference
   std::vector<std::string> strings_;  // String values by value reference
   State state_ = State::instantiated;
@@ -116,6 +120,15 @@ std::unique_ptr<Slave> make_slave(std::string instance_name, const fmi2CallbackF
                                         std::move(resources_dir));                               \
   }                                                                                              \
   static_assert(std::is_base_of_v<Slave, SlaveClass>, #SlaveClass " must derive from Slave")
+
+// Why a communication step h_s does not fit a slave that ticks every delta_s (one tick per
+// fmi2DoStep), naming the period as `period` (e.g. "the control period delta_s"); none when
+// h_s equals delta_s (to 1e-9 relative).
+std::optional<std::string> communication_step_error(double h_s, double delta_s, const std::string& period);
+
+// t_s rounded to the nanosecond through its decimal text: the tick time must be the same double
+// as the Python side's round(t, 9), to the bit, for the native and Python chains to agree.
+double rounded_time_s(double t_s);
 
 // The local path of an fmuResourceLocation URI (file:///a/b, file:/a/b, percent-escapes).
 std::string path_of_uri(const std::string& uri);
