@@ -15,10 +15,10 @@ from the ankle force/torque sensors' period means (centre of pressure p, total g
 
 Horizontally the state also carries a disturbance acceleration d (x'' = lambda x + u + d), a
 random walk: what the ankle sensors cannot measure, an external force on the body (a push). The
-kinematic CoM's position tells it on the ground: with DISTURBANCE_STD_MPS2 5 (0, off, by default),
+kinematic CoM's position tells it on the ground: with DISTURBANCE_STD_MPS2 5 (the default),
 under a (0, 60, 0) N push on walking HRP-4 the lateral velocity estimate stays within 0.045 m/s
 of the truth, 0.14 m/s off without d (the force model then holds the velocity the feet's forces
-give). In a flight nothing measures a position, and no force but gravity acts: d is reset to 0
+give: under an (80, 0, 0) N push it fell while the robot sped up, the stance toe braking it). In a flight nothing measures a position, and no force but gravity acts: d is reset to 0
 there.
 
 The discrete transition is exact for constant lambda >= 0 and u: with w = sqrt(lambda) and a
@@ -43,10 +43,9 @@ HORIZONTAL_MODEL = "force"    # the default horizontal model
 POSITION_STD_M = 0.002        # measurement noise of the kinematic CoM
 # random walk of the horizontal disturbance acceleration (a push), m/s^2 per sqrt(s): 20 tracks
 # a push's velocity within 0.015 m/s but turns 2 mm of position noise into 0.07 m/s of velocity
-# noise; 5 tracks it within 0.045 m/s, with 0.03-0.04 m/s of noise. Off (0) by default: no
-# controller reads a walking robot's velocity yet (the MPC runs on its own model there), and on
-# the running bench 5 passed 22 of 28 runs against 24 of 28 off (docs/sensors.md)
-DISTURBANCE_STD_MPS2 = 0.0
+# noise; 5 tracks it within 0.045 m/s, with 0.03-0.04 m/s of noise. The walking MPC reads the
+# estimated velocity (orchestrator/plant/mpc_state.py: walking_com_velocity_gain)
+DISTURBANCE_STD_MPS2 = 5.0
 MAX_LAMBDA_1PS2 = 400.0       # lambda bound (a CoP level with the CoM would make it infinite)
 
 

@@ -55,6 +55,8 @@ SETTINGS = (
     ("kin_max_step_height_m", "Real", "m", "largest step height Delta z_f^max"),
     ("swing_speed_max_mps", "Real", "m/s", "largest swing foot speed v_sw^max, eq. (16)"),
     ("friction_coefficient", "Real", "1", "friction coefficient mu (f_min on tilted patches)"),
+    ("swing_zmp_gain_m_per_mps2", "Real", "s2", "the centre of pressure's shift per m/s^2 of swing "
+     "foot acceleration (the swing leg's momentum), taken off the ZMP's region; 0: the VH-IP alone"),
     ("max_footsteps", "Integer", "", "adaptable footsteps F in the control horizon"),
     ("solver", "String", "", "QP solver: proxqp (exact active sets, warm-started ProxQP when "
      "they do not settle) or any installed qpsolvers name"),

@@ -72,6 +72,10 @@ class MpcState:
     # last adapted position of each footstep the QP could move, by start_s: once a footstep
     # touches the ground this is where it stands
     adapted_xy: dict[float, tuple[float, float]] = field(default_factory=dict)
+    # (start_s, x, y, side code, the step from it runs) of the footstep under the robot last tick,
+    # and the same but start_s of the one before it (the current swing's lift-off, swing_momentum.py)
+    support: tuple[float, float, float, int, bool] | None = None
+    previous_support: tuple[float, float, int, bool] | None = None
     ticks: int = 0
     tick_ms: list[float] = field(default_factory=list)
 
@@ -158,8 +162,15 @@ class IsMpc:
 
         # stage 2: QP-xy with lambda from QP-z
         h_end = vpred.z_m[C] - tl.z_mc_m[C]
+        j0 = int(tl.step[0])
+        start0 = float(tl.window.start[j0])
+        if st.support is not None and st.support[0] != start0:
+            st.previous_support = st.support[1:]
         hp = build_qp_xy(p, tl, vpred.lambda_1ps2, h_end, [pos[0], vel[0]],
-                         [pos[1], vel[1]], t_s, st.zmp_prev_xy, swing_foot_xy, st.adapted_xy)
+                         [pos[1], vel[1]], t_s, st.zmp_prev_xy, swing_foot_xy, st.adapted_xy,
+                         st.previous_support)
+        st.support = (start0, float(hp.fvars.xy_m[0, 0]), float(hp.fvars.xy_m[0, 1]), int(tl.window.side[j0]),
+                      bool(tl.window.run[j0]))
         x_sol, xy_status, xy_ms, fallback = self._solve_xy(hp)
 
         # first inputs and the exact one-interval prediction

@@ -27,6 +27,7 @@ from ismpc.fmus.mpc.footsteps import FootstepVars, footstep_terms
 from ismpc.fmus.mpc.jit import kernel
 from ismpc.fmus.mpc.params import MpcParams
 from ismpc.fmus.mpc.qp import INF, Problem, scaled_equalities
+from ismpc.fmus.mpc.swing_momentum import swing_zmp_offset
 from ismpc.fmus.mpc.timeline import Timeline
 
 @dataclass   # built every tick: a plain dataclass builds 4x faster than a frozen one
@@ -51,11 +52,12 @@ def _rotated(tl: Timeline, C: int, footstep_indices: np.ndarray) -> bool:
 
 @kernel
 def _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept, prev_zmp, alpha, beta,
-                        c_zmp, tw, c_state, x0, y0):
+                        c_zmp, tw, c_state, x0, y0, zmp_offset):
     """Moving-constraint weights, the per-axis cost and the stability row (no rotation needed).
 
     Returns Wv (P+1, F), c_xy (P+1, 2): the moving constraint centre mc = Wv f + c_xy (eq. (8)),
-    row i weighing window footstep col_i by 1 - slide_i and col_i + 1 by slide_i; H1 (n1, n1)
+    row i weighing window footstep col_i by 1 - slide_i and col_i + 1 by slide_i, plus the swing's
+    offset zmp_offset_i (swing_momentum.py); H1 (n1, n1)
     and q (2, n1): the cost of one axis ||X_z - X_mc||^2 (support samples) + alpha ||Delta X_z||^2
     + beta ||X_f - X^_f||^2 (flight samples and unused footstep slots get a unit pin); a (n1,)
     and b (2,): the stability row a . [X_z, X_f] = b of each axis (same a for both)."""
@@ -73,6 +75,8 @@ def _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept, pre
             else:
                 c_xy[i, 0] += w * xy[jj, 0]
                 c_xy[i, 1] += w * xy[jj, 1]
+        c_xy[i, 0] += zmp_offset[i, 0]
+        c_xy[i, 1] += zmp_offset[i, 1]
     # 2 (I + alpha D' diag(keep) D), D the difference matrix (tridiagonal), the first
     # difference against the previous tick's ZMP when it is kept
     keep = np.zeros(C)
@@ -162,7 +166,7 @@ def _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub, kr, kc, kv, lk, 
 @kernel
 def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot, xy, flight,
            have_prev, prev_x, prev_y, alpha, beta, x0, vx0, y0, vy0, half_x,
-           half_y, lb, ub, kr, kc, kv, lk, uk, with_axis_rows):
+           half_y, lb, ub, kr, kc, kv, lk, uk, with_axis_rows, zmp_offset):
     """Every array of QP-xy that does not depend on the orientations (see _cost_and_stability
     and _axis_rows), the stability row, and the first interval's (Phi, B)."""
     support = ~flight[:C]
@@ -174,7 +178,7 @@ def _qp_xy(C, F, delta_s, lambda_1ps2, omega, step, first_step, slide, var_slot,
     tw = tail_weights(omega, delta_s, col.shape[0] - 1 - C)
     Wv, c_xy, H1, q, a, b = _cost_and_stability(C, F, col, slide, var_slot, xy, support, first_kept,
                                                 prev_zmp, alpha, beta, c_zmp, tw, c_state,
-                                                np.array([x0, vx0]), np.array([y0, vy0]))
+                                                np.array([x0, vx0]), np.array([y0, vy0]), zmp_offset)
     bounds = np.empty((2, 2, C + 2 * F))      # [lo, hi] of each axis
     if with_axis_rows:
         rows, bounds[0], bounds[1] = _axis_rows(C, F, Wv, c_xy, support, half_x, half_y, lb, ub,
@@ -193,7 +197,8 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
                 x0: np.ndarray, y0: np.ndarray, t_k_s: float,
                 prev_zmp_xy: np.ndarray | None = None,
                 swing_foot_xy: np.ndarray | None = None,
-                landed_xy: dict[float, tuple[float, float]] | None = None) -> HorizontalProblem:
+                landed_xy: dict[float, tuple[float, float]] | None = None,
+                previous_support: tuple[float, float, int, bool] | None = None) -> HorizontalProblem:
     """Build the horizontal QP. x0, y0: (position, velocity) of the CoM at t_k.
 
     Variable layout: [x_z (C), x_f (F), y_z (C), y_f (F)]: the cost never couples the axes,
@@ -210,11 +215,14 @@ def build_qp_xy(params: MpcParams, tl: Timeline, lambda_1ps2: np.ndarray, h_end_
     half = (params.zmp_box_x_m / 2, params.zmp_box_y_m / 2)
     lb, ub, kr, kc, kv, lk, uk = fr.lb, fr.ub, fr.rows, fr.cols, fr.vals, fr.lk, fr.uk
     coupled = _rotated(tl, C, fv.indices)
+    offset = swing_zmp_offset(tl, params.swing_zmp_gain_m_per_mps2, fv.xy_m, previous_support)
+    if offset is None:
+        offset = np.zeros((tl.t_s.shape[0], 2))
     H1, q, ab, rows, (lo, hi), first, centre = _qp_xy(
         C, F, d, np.ascontiguousarray(lambda_1ps2, dtype=float), omega, tl.step, int(fv.indices[0]),
         tl.slide, fv.var_slot, fv.xy_m, tl.flight, have_prev, prev_x, prev_y, params.alpha_xy,
         params.beta_xy, float(x0[0]), float(x0[1]), float(y0[0]), float(y0[1]),
-        half[0], half[1], lb, ub, kr, kc, kv, lk, uk, not coupled)
+        half[0], half[1], lb, ub, kr, kc, kv, lk, uk, not coupled, offset)
     a, b = ab[:n1], ab[n1:]
     first = (first[:4].reshape(2, 2), first[4:6])
     if not coupled:   # the paper's QP-x and QP-y

@@ -34,6 +34,7 @@ class MpcParams:
     max_footsteps: int = 4          # F: adaptable footsteps in the control horizon (fixed workspace size)
     solver: str = "proxqp"          # "proxqp" (warm-started dense workspace) or any qpsolvers name
     footstep_adaptation: bool = True     # False pins footsteps to the plan (for comparison runs)
+    swing_zmp_gain_m_per_mps2: float = 0.0   # k: the CoP's shift per swing foot acceleration (swing_momentum.py)
     gravity_mps2: float = GRAVITY_MPS2
 
     def __post_init__(self) -> None:

@@ -73,6 +73,7 @@ add_library(ismpc_mpc_core STATIC
   src/mpc/proxqp.cpp
   src/mpc/footsteps.cpp
   src/mpc/horizontal.cpp
+  src/mpc/swing_momentum.cpp
   src/mpc/controller.cpp)
 target_include_directories(ismpc_mpc_core PUBLIC include "${CMEEL_INCLUDE_DIR}/eigen3")
 target_include_directories(ismpc_mpc_core SYSTEM PRIVATE "${CMEEL_INCLUDE_DIR}")

@@ -21,6 +21,20 @@ flight, which no stance leg absorbs) reaches the MPC, which can then adapt the n
 Horizontal positions stay the MPC's: the IK's world follows the stance feet (the heading
 correction), not the world frame.
 
+While no running step is within a preview horizon of the tick, before or after it
+(walking_com_velocity_gain, 0.3 by default), the MPC's horizontal velocity is pulled toward the
+estimated one on every tick: a push, a slip, a
+stance foot tipping reach the MPC, whose footstep adaptation answers them. The estimator's
+disturbance state (com_filter.py) tracks what no force sensor measures, so a push's velocity
+change is seen within about 0.05 m/s. Positions stay the MPC's (the servos' sag, a constant
+offset the MPC would chase), and so does everything while running, where the estimate is noisier
+(a flight's impacts) and the flight and stance feedbacks above act, and in the first walking steps
+after a run (with the feedback there run_flat's stop fell: the robot braked harder than the model,
+the MPC saw it, found no feasible footsteps before the final stance and its fallback drove the CoM
+forward). Measured on HRP-4 in
+PyBullet (docs/physics.md): the walks with (0, 60, 0), (0, 100, 0) and (80, 0, 0) N pushes pass
+with it and fall open loop.
+
 On the PyBullet plant "measured" is the state estimator's (controller_measurement): the CoM from
 the leg kinematics and a Kalman filter over the sensors, not the ground truth.
 """
@@ -33,10 +47,11 @@ from ismpc.orchestrator.config import PlantConfig
 
 
 def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: PlantConfig,
-                  in_flight: bool, running_stance: bool = False) -> ComState:
+                  in_flight: bool, running_stance: bool = False, walking: bool = False) -> ComState:
     """MPC state at the tick from its prediction (position m, velocity m/s) and the plant's
     measurement (com_position_m, com_velocity_mps, sole_contact); in_flight: the MPC's phase of
-    the tick before was a flight; running_stance: it was the single support of a running step."""
+    the tick before was a flight; running_stance: it was the single support of a running step;
+    walking: no running step is within a preview horizon of the tick (runs_within)."""
     p_pred, v_pred = (np.asarray(a, dtype=float) for a in predicted)
     p_meas, v_meas = np.asarray(measured.com_position_m, float), np.asarray(measured.com_velocity_mps, float)
     g = np.full(3, plant.com_filter_gain)
@@ -44,6 +59,8 @@ def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: Pla
     clean_flight = in_flight and not measured.sole_contact
     if clean_flight:
         gv[:2] = np.maximum(gv[:2], (plant.flight_com_vx_gain, plant.flight_com_vy_gain))
+    elif walking and plant.walking_com_velocity_gain > 0.0:
+        gv[:2] = np.maximum(gv[:2], plant.walking_com_velocity_gain)
     if clean_flight and plant.flight_com_z_gain > 0.0:
         g[2] = gv[2] = max(g[2], plant.flight_com_z_gain)
     elif running_stance and plant.running_stance_vz_gain > 0.0:
@@ -57,6 +74,11 @@ def controller_measurement(plant, plant_state):
     estimator (the point-mass model) is its state."""
     estimate = getattr(plant, "estimate", None)
     return plant_state if estimate is None else estimate
+
+
+def runs_within(plan, t_s: float, horizon_s: float) -> bool:
+    """Some running step of plan (a footstep whose mode is run) overlaps [t_s, t_s + horizon_s]."""
+    return any(f.mode == "run" and f.start_s <= t_s + horizon_s and f.end_s >= t_s for f in plan.footsteps)
 
 
 def is_running_stance(out, plan) -> bool:

@@ -201,11 +201,15 @@ PLANT = Table((
         "MPC's CoM velocity along the world x axis to the measured one on the ticks of a flight in "
         "which no sole touched the ground (the velocity is then constant); 0: off", default="0"),
     Key("flight_com_vy_gain", Number(minimum=0.0, maximum=1.0), "as flight_com_vx_gain, along "
-        "the world y axis", default="0"),
+        "the world y axis", default="1"),
+    Key("walking_com_velocity_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the "
+        "MPC's horizontal CoM velocity to the estimated one on every tick while no running step is "
+        "in the MPC's window (a push then reaches the MPC, which adapts the footsteps); 0: open "
+        "loop", default="0.3"),
     Key("flight_attitude_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] of the measured "
         "base pitch fed to the kinematic controller in flights: the sole targets turn about the CoM "
         "against the base's pitch error, so that the soles land as planned in the world; 0: off",
-        default="0"),
+        default="1"),
     Key("mass_scale", POSITIVE, "every link's mass and inertia in the physics multiplied by this "
         "(not the drives' rotor inertia), > 0; the controllers keep the URDF's (mpc.mass_kg): a "
         "model error", default="1"),

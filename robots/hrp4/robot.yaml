@@ -69,6 +69,9 @@ mpc:
   beta_xy: 1.0e+4
   swing_speed_max_mps: 4.0
   kin_max_step_height_m: 0.25
+  # the swing leg's momentum in the ZMP (fmus/mpc/swing_momentum.py): the measured CoP's shift per
+  # m/s^2 of swing foot acceleration, fitted on hrp4_walk_flat in PyBullet (correlation 0.92)
+  swing_zmp_gain_m_per_mps2: 0.0099
 # Velocity-driven footstep planner, paper sections 6 and 7.3.
 planner:
   alpha: 0.4

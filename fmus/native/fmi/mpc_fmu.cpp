@@ -36,7 +36,8 @@ const std::pair<const char*, Type> kSettings[] = {
     {"lateral_displacement_m", Type::real}, {"alpha_z", Type::real}, {"beta_z", Type::real},
     {"alpha_xy", Type::real}, {"beta_xy", Type::real}, {"kin_sigma", Type::real},
     {"kin_max_step_height_m", Type::real}, {"swing_speed_max_mps", Type::real},
-    {"friction_coefficient", Type::real}, {"max_footsteps", Type::integer}, {"solver", Type::string},
+    {"friction_coefficient", Type::real}, {"swing_zmp_gain_m_per_mps2", Type::real},
+    {"max_footsteps", Type::integer}, {"solver", Type::string},
     {"gravity_mps2", Type::real}};
 const char* const kAxes[] = {"x", "y", "z"};
 // the fields of footstep[i].<field> and next_footstep_<field>
@@ -102,7 +103,7 @@ void set_field(MpcParams& p, const std::string& name, const json::Value& v) {
       {"alpha_z", &p.alpha_z}, {"beta_z", &p.beta_z}, {"alpha_xy", &p.alpha_xy}, {"beta_xy", &p.beta_xy},
       {"kin_sigma", &p.kin_sigma}, {"kin_max_step_height_m", &p.kin_max_step_height_m},
       {"swing_speed_max_mps", &p.swing_speed_max_mps}, {"friction_coefficient", &p.friction_coefficient},
-      {"gravity_mps2", &p.gravity_mps2}};
+      {"swing_zmp_gain_m_per_mps2", &p.swing_zmp_gain_m_per_mps2}, {"gravity_mps2", &p.gravity_mps2}};
   if (auto it = reals.find(name); it != reals.end()) *it->second = v.number(where);
   else if (name == "max_footsteps") p.max_footsteps = static_cast<int>(v.number(where));
   else if (name == "solver") p.solver = v.string(where);

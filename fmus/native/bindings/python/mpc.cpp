@@ -35,7 +35,7 @@ mpc::MpcParams params_of(const nb::dict& d) {
   real("beta_z", p.beta_z); real("alpha_xy", p.alpha_xy); real("beta_xy", p.beta_xy);
   real("kin_sigma", p.kin_sigma); real("kin_max_step_height_m", p.kin_max_step_height_m);
   real("swing_speed_max_mps", p.swing_speed_max_mps); real("friction_coefficient", p.friction_coefficient);
-  real("gravity_mps2", p.gravity_mps2);
+  real("swing_zmp_gain_m_per_mps2", p.swing_zmp_gain_m_per_mps2); real("gravity_mps2", p.gravity_mps2);
   if (d.contains("max_footsteps")) p.max_footsteps = nb::cast<int>(d["max_footsteps"]);
   if (d.contains("solver")) p.solver = nb::cast<std::string>(d["solver"]);
   if (d.contains("footstep_adaptation")) p.footstep_adaptation = nb::cast<bool>(d["footstep_adaptation"]);

@@ -54,8 +54,13 @@ MpcOutput IsMpc::step(double t_s, const ComState& com, const Plan& plan, const d
   const double h_end = vpred.z_m[C] - tl.z_mc_m[C];
   const double x0[2] = {pos[0], vel[0]}, y0[2] = {pos[1], vel[1]};
   const double* prev = zmp_prev_xy_ ? zmp_prev_xy_->data() : nullptr;
-  const HorizontalProblem hp =
-      build_qp_xy(p, tl, vpred.lambda_1ps2, h_end, x0, y0, t_s, prev, swing_foot_xy, adapted_xy_);
+  const int j0 = tl.step[0];
+  const double start0 = tl.window.start[j0];
+  if (support_ && support_->start_s != start0) previous_support_ = support_;
+  const HorizontalProblem hp = build_qp_xy(p, tl, vpred.lambda_1ps2, h_end, x0, y0, t_s, prev, swing_foot_xy,
+                                           adapted_xy_, previous_support_ ? &*previous_support_ : nullptr);
+  support_ = Support{start0, hp.fvars.xy_m(0, 0), hp.fvars.xy_m(0, 1), tl.window.side[j0],
+                     static_cast<bool>(tl.window.run[static_cast<std::size_t>(j0)])};
   const XySolution xs = solve_xy(hp);
   const VectorXd& x_sol = xs.x;
 
@@ -99,7 +104,6 @@ MpcOutput IsMpc::step(double t_s, const ComState& com, const Plan& plan, const d
   ++ticks_;
   const int phase = tl.phase[0];
   out.phase = kPhaseNames[phase];
-  const int j0 = tl.step[0];
   out.support_side = phase == SINGLE ? side_name(win.steps[static_cast<std::size_t>(j0)].side)
                                      : (phase == FLIGHT ? "none" : "both");
   const double nan = std::numeric_limits<double>::quiet_NaN();

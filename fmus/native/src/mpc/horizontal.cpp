@@ -69,7 +69,7 @@ bool rotated(const Timeline& tl, int C, const VectorXi& indices) {
 HorizontalProblem build_qp_xy(const MpcParams& params, const Timeline& tl, const VectorXd& lambda,
                               double h_end_m, const double x0[2], const double y0[2], double t_k_s,
                               const double* prev_zmp_xy, const double* swing_foot_xy,
-                              const Landed& landed_xy) {
+                              const Landed& landed_xy, const Support* previous_support) {
   const int C = params.C(), F = params.max_footsteps, n1 = C + F;
   const double d = params.delta_s, g = params.gravity_mps2;
   auto [fv, fr] = footstep_terms(params, tl, t_k_s, swing_foot_xy, landed_xy);
@@ -105,6 +105,8 @@ HorizontalProblem build_qp_xy(const MpcParams& params, const Timeline& tl, const
         c_xy(i, 1) += wgt * fv.xy_m(jj, 1);
       }
     }
+  if (params.swing_zmp_gain_m_per_mps2 != 0.0)
+    c_xy += swing_zmp_offset(tl, params.swing_zmp_gain_m_per_mps2, fv.xy_m, previous_support);
   // cost of one axis: 2 (I + alpha D' diag(keep) D) on the ZMP, the moving constraint, the pins
   VectorXd keep = VectorXd::Zero(C);
   keep[0] = first_kept ? 1.0 : 0.0;

@@ -11,7 +11,7 @@ namespace ismpc::estimator {
 
 constexpr double kGravityMps2 = 9.81;
 constexpr double kPositionStdM = 0.002;        // measurement noise of the kinematic CoM
-constexpr double kDisturbanceStdMps2 = 0.0;    // random walk of the horizontal disturbance (off)
+constexpr double kDisturbanceStdMps2 = 5.0;    // random walk of the horizontal disturbance (a push), m/s^2 per sqrt(s)
 constexpr double kMaxLambda1ps2 = 400.0;       // lambda bound of the pendulum model
 
 using Axes3 = std::array<double, 3>;

@@ -59,6 +59,8 @@ class IsMpc {
   std::optional<BoolVec> z_active_lo_;
   std::map<std::string, std::pair<BoolVec, BoolVec>> xy_working_;
   Landed adapted_xy_;
+  // the footstep under the robot last tick and the one before it (swing_momentum.cpp)
+  std::optional<Support> support_, previous_support_;
   int fallbacks_ = 0, ticks_ = 0;
 };
 

@@ -21,6 +21,7 @@ struct MpcParams {
   double kin_max_step_height_m = 0.25;      // Delta z_f^max
   double swing_speed_max_mps = 4.0;         // v_sw^max of eq. (16)
   double friction_coefficient = 1.0;        // mu
+  double swing_zmp_gain_m_per_mps2 = 0.0;   // k: the CoP's shift per swing foot acceleration (swing_momentum.cpp)
   int max_footsteps = 4;                    // F
   std::string solver = "proxqp";            // only proxqp (exact active sets, then ProxQP) here
   bool footstep_adaptation = true;

@@ -56,10 +56,25 @@ struct HorizontalProblem {
   double phi[2][2] = {}, B[2] = {};  // the first interval [t_k, t_k + delta]
 };
 
+// A footstep the robot stood on: where (world x, y, m), its side code (SIDE_LEFT, ...) and whether
+// the step from it ran.
+struct Support {
+  double start_s = 0, x_m = 0, y_m = 0;
+  int side = SIDE_BOTH;
+  bool run = false;
+};
+
 HorizontalProblem build_qp_xy(const MpcParams& params, const Timeline& tl, const VectorXd& lambda_1ps2,
                               double h_end_m, const double x0[2], const double y0[2], double t_k_s,
                               const double* prev_zmp_xy, const double* swing_foot_xy,
-                              const Landed& landed_xy);
+                              const Landed& landed_xy, const Support* previous_support = nullptr);
 Problem relax_stability(const Problem& p, double weight = 1e4);
+
+// (P + 1, 2) offsets of the moving constraint centre for the swing leg's momentum (world x, y, m);
+// all zero when gain_m_per_mps2 is 0. previous_support: the footstep stood on before the current
+// one, where the current swing lifted off (swing_momentum.cpp)
+// xy_m: FootstepVars::xy_m (row n: window footstep tl.step[0] + n)
+MatrixXd swing_zmp_offset(const Timeline& tl, double gain_m_per_mps2, const MatrixXd& xy_m,
+                          const Support* previous_support);
 
 }  // namespace ismpc::mpc
