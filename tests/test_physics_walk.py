@@ -143,7 +143,6 @@ footsteps:
 """
 
 
-@pytest.mark.xfail(strict=True, reason="falls at 14.3 s in the drive-limited plant (docs/physics.md, the drive-limited plant)")
 def test_hrp4_follows_the_paper_variable_com_height_walk(tmp_path, monkeypatch):
     """Paper section 7.1: the CoM rises to 0.77 m, then crouches to 0.58 m while walking."""
     summary, rec = _run(VARIABLE_HEIGHT, tmp_path, monkeypatch)
@@ -157,10 +156,9 @@ def test_hrp4_follows_the_paper_variable_com_height_walk(tmp_path, monkeypatch):
     assert np.max(rec.landing_tilt_rad) < np.radians(2.0)
 
 
-@pytest.mark.xfail(strict=True, reason="in the drive-limited plant the push takes the CoM 0.29 m from the MPC's (0.2 allowed)")
 def test_hrp4_absorbs_a_lateral_push_while_walking(tmp_path, monkeypatch):
-    """A 60 N push for 0.1 s to the left: the MPC (open loop on its own model) and the stiff
-    whole-body tracking keep the robot on its gait; it keeps walking at the commanded speed."""
+    """A 60 N push for 0.1 s to the left: the MPC, fed the estimated velocity, adapts the footsteps
+    and the whole-body tracking keeps the robot on its gait; it keeps walking at the commanded speed."""
     text = HRP4_WALK.replace("name: hrp4_walk", "name: hrp4_push").replace(
         "criteria:", "pushes:\n  - {t_s: 4.0, duration_s: 0.1, force_N: [0.0, 60.0, 0.0]}\ncriteria:")
     summary, rec = _run(text, tmp_path, monkeypatch)
@@ -188,3 +186,40 @@ def test_op3_walks_with_the_paper_section_8_gait(tmp_path, monkeypatch):
     com = np.array(rec.com_m)
     assert np.max(np.abs(com[:, 2] - 0.22)) < 0.005
     assert np.max(rec.landing_tilt_rad) < np.radians(3.0)
+
+
+PUSHED_WALK = """name: hrp4_pushed
+robot: hrp4
+duration_s: 10.0
+command:
+  - {t_s: 0.0, vx_mps: 0.3}
+pushes:
+  - {t_s: 5.0, duration_s: 0.1, force_N: [0.0, 100.0, 0.0]}
+criteria: {no_fall: true, min_progress_m: 2.2}
+"""
+
+
+def _next_footstep_y_m(run_dir, t0_s: float, t1_s: float) -> float:
+    """The largest y of the MPC's adapted next footstep between t0_s and t1_s (its log)."""
+    from ismpc.orchestrator.log.mcap_log import read_log
+
+    d = read_log(run_dir / "hrp4_pushed" / "log.mcap", topics=["/mpc/output"])
+    return max(m["next_footstep_m"][1] for t, m in d["/mpc/output"] if t0_s <= t <= t1_s)
+
+
+def test_a_pushed_walk_recovers_closed_loop_and_falls_open_loop(tmp_path, monkeypatch):
+    """(0, 100, 0) N for 0.1 s (0.26 m/s sideways) in a single support: with the MPC's horizontal
+    velocity pulled to the estimate (plant.walking_com_velocity_gain, on by default) the MPC sees
+    the push and moves the next left footstep outward (the paper's footstep adaptation, on the
+    robot's estimated state), and the robot walks on at the command; open loop (gain 0) the MPC
+    keeps its own model's footsteps and the robot falls."""
+    summary, rec = _run(PUSHED_WALK, tmp_path / "closed", monkeypatch)
+    assert summary["passed"], summary
+    assert _speed_mps(rec, 7.0, 9.9) == pytest.approx(0.3, rel=0.15)
+    planned_y = _next_footstep_y_m(tmp_path / "closed", 3.0, 5.0)     # the left footsteps at +0.125 m
+    assert planned_y == pytest.approx(0.125, abs=1e-3)
+    assert _next_footstep_y_m(tmp_path / "closed", 5.0, 6.5) > planned_y + 0.03
+    open_loop = PUSHED_WALK.replace("criteria:", "plant: {walking_com_velocity_gain: 0.0}\ncriteria:")
+    summary, _ = _run(open_loop, tmp_path / "open", monkeypatch)
+    assert not summary["passed"] and summary["metrics"]["fell_at_s"] is not None
+    assert _next_footstep_y_m(tmp_path / "open", 5.0, 6.5) < planned_y + 1e-3

@@ -170,9 +170,14 @@ def test_op3_stance_matches_the_paper():
 
 
 def test_defaults_copy_the_mpc_parameters_with_the_urdf_mass():
+    """The paper's MPC parameters (DEFAULT_MPC), the URDF's mass, and the swing leg's momentum
+    term measured on the robot in PyBullet (HRP-4; the paper's VH-IP has none, nor OP3's)."""
+    swing_gain = {"hrp4": 0.0099, "op3": 0.0}
     for name in ROBOT_NAMES:
         spec = load_robot(name)
-        assert spec.mpc_params() == replace(DEFAULT_MPC[name], mass_kg=spec.mass_kg)
+        assert DEFAULT_MPC[name].swing_zmp_gain_m_per_mps2 == 0.0
+        assert spec.mpc_params() == replace(DEFAULT_MPC[name], mass_kg=spec.mass_kg,
+                                            swing_zmp_gain_m_per_mps2=swing_gain[name])
         assert spec.urdf_path.is_absolute() and spec.urdf_path.exists()
         assert set(spec.initial_posture_rad) == set(spec.joint_names)
     assert load_robot("op3").planner["foot_distance_m"] == pytest.approx(0.09)

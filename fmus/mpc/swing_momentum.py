@@ -43,10 +43,12 @@ from it ran) of the footstep
     w = tl.window
     n = w.start.shape[0]
     j0 = int(tl.step[0])
+    t_end_s = tl.t_s[-1]
     out = np.zeros((tl.t_s.shape[0], 2))
     for i in range(tl.t_s.shape[0]):
         j = int(tl.step[i])
-        if tl.phase[i] != SINGLE or j + 1 >= n - 1 or w.run[j]:
+        # the swing's target must be a footstep of the preview (mpc.fmu's window need not hold later ones)
+        if tl.phase[i] != SINGLE or j + 1 >= n - 1 or w.run[j] or w.start[j + 1] > t_end_s + 1e-9:
             continue
         if j == j0:
             if previous_support is None:

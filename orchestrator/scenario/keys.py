@@ -204,8 +204,8 @@ PLANT = Table((
         "the world y axis", default="1"),
     Key("walking_com_velocity_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] pulling the "
         "MPC's horizontal CoM velocity to the estimated one on every tick while no running step is "
-        "in the MPC's window (a push then reaches the MPC, which adapts the footsteps); 0: open "
-        "loop", default="0.3"),
+        "within a preview horizon of the tick (a push then reaches the MPC, which adapts the "
+        "footsteps); 0: open loop", default="0.3"),
     Key("flight_attitude_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] of the measured "
         "base pitch fed to the kinematic controller in flights: the sole targets turn about the CoM "
         "against the base's pitch error, so that the soles land as planned in the world; 0: off",
@@ -251,6 +251,10 @@ _MPC_INFO: dict[str, tuple[str, Number | Integer | None]] = {
     "max_footsteps": ("adaptable footsteps F in the control horizon, >= 1", Integer(minimum=1)),
     "solver": ("QP solver: proxqp (the C++ core, the only one of mpc.fmu) or any installed qpsolvers name (the Python implementation: --controllers inprocess)", None),
     "footstep_adaptation": ("false pins the footsteps to the plan", None),
+    "swing_zmp_gain_m_per_mps2": ("the centre of pressure's shift in m per m/s^2 of the swing "
+                                  "foot's acceleration (the swing leg's momentum, which the VH-IP "
+                                  "leaves out): the walking ZMP's region is moved back by it; 0: "
+                                  "the VH-IP alone", NON_NEGATIVE),
     "gravity_mps2": ("gravity acceleration in m/s^2", POSITIVE),
 }
 _UNIT_SUFFIXES = {"_s": "s", "_m": "m", "_kg": "kg", "_N": "N", "_mps": "m/s", "_mps2": "m/s^2",

@@ -16,9 +16,13 @@ MatrixXd swing_zmp_offset(const Timeline& tl, double gain_m_per_mps2, const Matr
   const WindowArrays& w = tl.window;
   const int n = static_cast<int>(w.start.size());
   const int j0 = tl.step[0];
+  const double t_end_s = tl.t_s[n_samples - 1];
   for (Eigen::Index i = 0; i < n_samples; ++i) {
     const int j = tl.step[i];
-    if (tl.phase[i] != SINGLE || j + 1 >= n - 1 || w.run[static_cast<std::size_t>(j)]) continue;
+    // the swing's target must be a footstep of the preview (mpc.fmu's window need not hold later ones)
+    if (tl.phase[i] != SINGLE || j + 1 >= n - 1 || w.run[static_cast<std::size_t>(j)] ||
+        w.start[j + 1] > t_end_s + 1e-9)
+      continue;
     double x_prev, y_prev;
     int side_prev;
     bool run_prev;
