@@ -28,6 +28,7 @@ class PlantConfig:
     flight_com_vy_gain: float = 1.0  # the same for vy (on: a push in a flight reaches the MPC)
     flight_attitude_gain: float = 1.0  # in a flight: the kinematics' sole targets turned against the measured base pitch
     walking_com_velocity_gain: float = 0.3  # no running step in the MPC's window: the MPC's vx, vy pulled to the measured
+    walking_velocity_band_mps: float = 0.05  # ... by what of the error exceeds this band (the estimate's noise)
     mass_scale: float = 1.0          # every link's mass and inertia in PyBullet times this (the controllers keep the URDF's)
     trunk_com_offset_m: float = 0.0  # the trunk's CoM moved along its x axis in PyBullet (m)
     push_time_shift_s: float = 0.0   # added to every push's t_s (s)

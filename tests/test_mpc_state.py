@@ -86,3 +86,17 @@ def test_a_running_stance_is_a_single_support_on_a_footstep_left_by_a_flight():
     assert not is_running_stance(out("flight", 3), plan)
     assert not is_running_stance(out("single", 2), plan)     # on the walking footstep at 0.15 m
     assert not is_running_stance(out("single", 0), plan)
+
+
+def test_walking_the_horizontal_velocity_moves_by_the_error_beyond_the_noise_band():
+    """walking_com_velocity_gain 0.3 on the part of the error beyond 0.05 m/s: x is 0.2 m/s off
+    (0.15 beyond the band), y 0.02 m/s (inside it: noise, left out); z and the positions stay."""
+    s = mpc_com_state(PRED, measured(), PlantConfig(), in_flight=False, walking=True)
+    np.testing.assert_array_equal(s.position_m, PRED[0])
+    np.testing.assert_allclose(s.velocity_mps, [0.9 - 0.3 * 0.15, 0.0, -0.3])
+    s = mpc_com_state(PRED, measured(), PlantConfig(walking_velocity_band_mps=0.0), in_flight=False,
+                      walking=True)
+    np.testing.assert_allclose(s.velocity_mps, [0.9 - 0.3 * 0.2, 0.3 * 0.02, -0.3])
+    off = mpc_com_state(PRED, measured(), PlantConfig(walking_com_velocity_gain=0.0), in_flight=False,
+                        walking=True)
+    np.testing.assert_array_equal(off.velocity_mps, PRED[1])

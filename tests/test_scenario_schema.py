@@ -33,6 +33,7 @@ PLANNER_KEYS = {"alpha", "T_bar_s", "L_bar_m", "L_max_m", "double_support_fracti
 PLANT_KEYS = {"physics_rate_hz", "friction", "gui", "solver_iterations", "com_filter_gain",
               "flight_com_z_gain", "running_stance_vz_gain", "flight_com_vx_gain",
               "flight_com_vy_gain", "flight_attitude_gain", "walking_com_velocity_gain",
+              "walking_velocity_band_mps",
               "mass_scale", "trunk_com_offset_m", "push_time_shift_s",   # `ismpc robustness`'s model errors
               "sensor_noise", "sensor_delay_ticks"}   # the sensor model (orchestrator/plant/sensors.py)
 UNITS = {"_s": " s", "_m": " m", "_mps": "m/s", "_N": " N", "_deg": "deg", "_rad": "rad",

@@ -23,8 +23,10 @@ correction), not the world frame.
 
 While no running step is within a preview horizon of the tick, before or after it
 (walking_com_velocity_gain, 0.3 by default), the MPC's horizontal velocity is pulled toward the
-estimated one on every tick: a push, a slip, a
-stance foot tipping reach the MPC, whose footstep adaptation answers them. The estimator's
+estimated one on every tick, by the part of the error beyond walking_velocity_band_mps (0.05
+m/s, the estimate's noise: 0.04 m/s rms with plant.sensor_noise, which fed back whole made the
+walks fall at 3.7 s): a push, a slip, a stance foot tipping reach the MPC, whose footstep
+adaptation answers them. The estimator's
 disturbance state (com_filter.py) tracks what no force sensor measures, so a push's velocity
 change is seen within about 0.05 m/s. Positions stay the MPC's (the servos' sag, a constant
 offset the MPC would chase), and so does everything while running, where the estimate is noisier
@@ -65,7 +67,12 @@ def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: Pla
         g[2] = gv[2] = max(g[2], plant.flight_com_z_gain)
     elif running_stance and plant.running_stance_vz_gain > 0.0:
         gv[2] = max(gv[2], plant.running_stance_vz_gain)
-    return ComState(p_pred + g * (p_meas - p_pred), v_pred + gv * (v_meas - v_pred))
+    dv = v_meas - v_pred
+    if walking and plant.walking_com_velocity_gain > 0.0 and not clean_flight:
+        # the walking feedback acts on what exceeds the estimate's noise band
+        band = plant.walking_velocity_band_mps
+        dv[:2] = np.sign(dv[:2]) * np.maximum(np.abs(dv[:2]) - band, 0.0)
+    return ComState(p_pred + g * (p_meas - p_pred), v_pred + gv * dv)
 
 
 def controller_measurement(plant, plant_state):

@@ -206,6 +206,9 @@ PLANT = Table((
         "MPC's horizontal CoM velocity to the estimated one on every tick while no running step is "
         "within a preview horizon of the tick (a push then reaches the MPC, which adapts the "
         "footsteps); 0: open loop", default="0.3"),
+    Key("walking_velocity_band_mps", Number(minimum=0.0), "the walking feedback acts on the part of "
+        "the velocity error beyond this band in m/s (the estimate's noise: 0.04 m/s rms with "
+        "plant.sensor_noise), >= 0", default="0.05"),
     Key("flight_attitude_gain", Number(minimum=0.0, maximum=1.0), "gain in [0, 1] of the measured "
         "base pitch fed to the kinematic controller in flights: the sole targets turn about the CoM "
         "against the base's pitch error, so that the soles land as planned in the world; 0: off",
