@@ -199,27 +199,29 @@ criteria: {no_fall: true, min_progress_m: 2.2}
 """
 
 
-def _next_footstep_y_m(run_dir, t0_s: float, t1_s: float) -> float:
-    """The largest y of the MPC's adapted next footstep between t0_s and t1_s (its log)."""
+def _mpc_vy_mps(run_dir) -> dict[float, float]:
+    """The MPC's lateral CoM velocity by tick time (its log)."""
     from ismpc.orchestrator.log.mcap_log import read_log
 
     d = read_log(run_dir / "hrp4_pushed" / "log.mcap", topics=["/mpc/output"])
-    return max(m["next_footstep_m"][1] for t, m in d["/mpc/output"] if t0_s <= t <= t1_s)
+    return {round(t, 3): m["com_velocity_mps"][1] for t, m in d["/mpc/output"]}
 
 
 def test_a_pushed_walk_recovers_closed_loop_and_falls_open_loop(tmp_path, monkeypatch):
-    """(0, 100, 0) N for 0.1 s (0.26 m/s sideways) in a single support: with the MPC's horizontal
-    velocity pulled to the estimate (plant.walking_com_velocity_gain, on by default) the MPC sees
-    the push and moves the next left footstep outward (the paper's footstep adaptation, on the
-    robot's estimated state), and the robot walks on at the command; open loop (gain 0) the MPC
-    keeps its own model's footsteps and the robot falls."""
+    """(0, 100, 0) N for 0.1 s (0.26 m/s sideways) in a single support. The MPC's horizontal
+    velocity is pulled to the estimate by the part of the error beyond the estimate's noise band
+    (plant.walking_com_velocity_gain, walking_velocity_band_mps): before the push the walk is the
+    open-loop one to the bit, after it the MPC's lateral velocity follows the push and the robot
+    walks on at the command; open loop (gain 0) the MPC keeps its own model's state and the robot
+    falls."""
     summary, rec = _run(PUSHED_WALK, tmp_path / "closed", monkeypatch)
     assert summary["passed"], summary
     assert _speed_mps(rec, 7.0, 9.9) == pytest.approx(0.3, rel=0.15)
-    planned_y = _next_footstep_y_m(tmp_path / "closed", 3.0, 5.0)     # the left footsteps at +0.125 m
-    assert planned_y == pytest.approx(0.125, abs=1e-3)
-    assert _next_footstep_y_m(tmp_path / "closed", 5.0, 6.5) > planned_y + 0.03
     open_loop = PUSHED_WALK.replace("criteria:", "plant: {walking_com_velocity_gain: 0.0}\ncriteria:")
     summary, _ = _run(open_loop, tmp_path / "open", monkeypatch)
     assert not summary["passed"] and summary["metrics"]["fell_at_s"] is not None
-    assert _next_footstep_y_m(tmp_path / "open", 5.0, 6.5) < planned_y + 1e-3
+    closed, opened = _mpc_vy_mps(tmp_path / "closed"), _mpc_vy_mps(tmp_path / "open")
+    before = [t for t in closed if 1.0 <= t < 5.0]
+    after = [t for t in closed if 5.0 <= t <= 6.0]
+    assert max(abs(closed[t] - opened[t]) for t in before) <= 1e-9
+    assert max(abs(closed[t] - opened[t]) for t in after) > 0.05
