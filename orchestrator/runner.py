@@ -21,7 +21,7 @@ from ismpc.fmus.mpc import ComState
 from ismpc.orchestrator.cosim.inprocess_chain import InProcessChain
 from ismpc.orchestrator.config import resolve
 from ismpc.orchestrator.scenario.criteria import RunRecord, evaluate_criteria, record_metrics
-from ismpc.orchestrator.plant.mpc_state import controller_measurement, is_running_stance, mpc_com_state, runs_within
+from ismpc.orchestrator.plant.mpc_state import WalkingTicks, controller_measurement, is_running_stance, mpc_com_state
 from ismpc.orchestrator.log.foxglove import FoxgloveMirror
 from ismpc.orchestrator.log.mcap_log import McapLog
 from ismpc.orchestrator.log.topics import PHYSICS_TOPIC_SCHEMAS, footstep_payload, terrain_payload
@@ -190,6 +190,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
             pred = None
             phase = None
             running_stance = False
+            walking_ticks = WalkingTicks(cfg.mpc.preview_horizon_s)   # no running step near
             n_ticks = int(round(scenario.duration_s / delta))
             try:
                 with _stop_requests() as stop:
@@ -209,9 +210,7 @@ def _run_scenario(scenario: Scenario, runs_dir: str | Path, plant: str, gui: boo
                         if the_plant.kind == "model" or pred is None:
                             com = ComState(ps.com_position_m, ps.com_velocity_mps)
                         else:   # the MPC integrates its own model, pulled toward the measurement
-                            # walking: no running step within a preview of now, before or after
-                            walking = not runs_within(chain.plan, t - cfg.mpc.preview_horizon_s,
-                                                      2.0 * cfg.mpc.preview_horizon_s)
+                            walking = walking_ticks.walking(chain.plan, t)
                             com = mpc_com_state(pred, controller_measurement(the_plant, ps), cfg.plant,
                                                 phase == "flight", running_stance, walking)
                         t0 = time.perf_counter()

@@ -100,3 +100,20 @@ def test_walking_the_horizontal_velocity_moves_by_the_error_beyond_the_noise_ban
     off = mpc_com_state(PRED, measured(), PlantConfig(walking_com_velocity_gain=0.0), in_flight=False,
                         walking=True)
     np.testing.assert_array_equal(off.velocity_mps, PRED[1])
+
+
+def test_walking_ticks_are_a_preview_away_from_any_running_step_also_through_a_sliding_window():
+    from ismpc.orchestrator.plant.mpc_state import WalkingTicks
+
+    def step(start, mode):
+        return SimpleNamespace(mode=mode, start_s=start, end_s=start + 0.45)
+
+    plan = SimpleNamespace(footsteps=[step(0.0, "walk"), step(3.0, "run"), step(3.45, "run"), step(3.9, "walk")])
+    ticks = WalkingTicks(1.8)
+    assert ticks.walking(plan, 1.0)                 # the run starts 2.0 s ahead
+    assert not ticks.walking(plan, 1.3)             # 1.7 s ahead
+    assert not ticks.walking(plan, 2.0)             # (the ticks come every period: both runs seen)
+    # a window that starts at the current support no longer holds the run: it is remembered
+    window = SimpleNamespace(footsteps=[step(3.9, "walk")])
+    assert not ticks.walking(window, 5.6)           # 1.7 s after the run's end (3.9 s)
+    assert ticks.walking(window, 5.8)

@@ -53,7 +53,7 @@ def mpc_com_state(predicted: tuple[np.ndarray, np.ndarray], measured, plant: Pla
     """MPC state at the tick from its prediction (position m, velocity m/s) and the plant's
     measurement (com_position_m, com_velocity_mps, sole_contact); in_flight: the MPC's phase of
     the tick before was a flight; running_stance: it was the single support of a running step;
-    walking: no running step is within a preview horizon of the tick (runs_within)."""
+    walking: no running step is within a preview horizon of the tick (WalkingTicks)."""
     p_pred, v_pred = (np.asarray(a, dtype=float) for a in predicted)
     p_meas, v_meas = np.asarray(measured.com_position_m, float), np.asarray(measured.com_velocity_mps, float)
     g = np.full(3, plant.com_filter_gain)
@@ -83,9 +83,20 @@ def controller_measurement(plant, plant_state):
     return plant_state if estimate is None else estimate
 
 
-def runs_within(plan, t_s: float, horizon_s: float) -> bool:
-    """Some running step of plan (a footstep whose mode is run) overlaps [t_s, t_s + horizon_s]."""
-    return any(f.mode == "run" and f.start_s <= t_s + horizon_s and f.end_s >= t_s for f in plan.footsteps)
+class WalkingTicks:
+    """Whether a tick is walking for walking_com_velocity_gain: no running step within horizon_s of
+    it, before or after. The plan may be a window that starts at the current support (mpc.fmu's),
+    so the end of the last running step seen within the look-ahead is remembered."""
+
+    def __init__(self, horizon_s: float) -> None:
+        self.horizon_s = float(horizon_s)
+        self.last_run_end_s = -np.inf
+
+    def walking(self, plan, t_s: float) -> bool:
+        for f in plan.footsteps:
+            if f.mode == "run" and f.start_s <= t_s + self.horizon_s:
+                self.last_run_end_s = max(self.last_run_end_s, f.end_s)
+        return t_s - self.last_run_end_s > self.horizon_s
 
 
 def is_running_stance(out, plan) -> bool:
