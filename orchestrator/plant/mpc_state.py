@@ -25,8 +25,8 @@ While no running step is within a preview horizon of the tick, before or after i
 (walking_com_velocity_gain, 0.3 by default), the MPC's horizontal velocity is pulled toward the
 estimated one on every tick, by the part of the error beyond walking_velocity_band_mps (0.05
 m/s, the estimate's noise: 0.04 m/s rms with plant.sensor_noise, which fed back whole made the
-walks fall at 3.7 s): a push, a slip, a stance foot tipping reach the MPC, whose footstep
-adaptation answers them. The estimator's
+walks fall at 3.7 s): a push, a slip, a stance foot tipping reach the MPC, which replans the
+CoM and the footsteps from that state; an undisturbed walk stays inside the band, open loop. The estimator's
 disturbance state (com_filter.py) tracks what no force sensor measures, so a push's velocity
 change is seen within about 0.05 m/s. Positions stay the MPC's (the servos' sag, a constant
 offset the MPC would chase), and so does everything while running, where the estimate is noisier
